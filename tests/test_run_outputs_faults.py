@@ -60,3 +60,37 @@ def test_sigkill_while_writing_leaves_only_complete_files_under_final_names(tmp_
     assert complete >= 2
     latest = root / "latest"
     assert (latest / "summary.json").exists()  # latest only ever points at a complete run
+
+
+ONCE = textwrap.dedent("""
+    import pathlib, sys, time
+    sys.path.insert(0, {tests!r})
+    from pitch_model.core.model import PitcherModel
+    from pitch_model.core.muscles import MuscleSet
+    from pitch_analysis.core.run_outputs import write_run
+    from pitch_samples import synthetic_analysis
+    model = PitcherModel.build()
+    muscles = MuscleSet.build(model)
+    tr, an = synthetic_analysis(model, muscles, n=200, run_id="twice")
+    go = pathlib.Path({go!r})
+    while not go.exists():
+        time.sleep(0.001)
+    print(write_run(pathlib.Path({root!r}), tr, an, model).directory, flush=True)
+""")
+
+
+def test_two_analyses_of_one_run_at_once_each_write_a_complete_directory_of_their_own(tmp_path):
+    """Two analysis nodes on one domain both analyse each trajectory: neither may write into the
+    other's directory (the race once broke a recording's metadata.yaml)."""
+    root, go = tmp_path / "runs", tmp_path / "go"
+    script = ONCE.format(tests=os.path.dirname(__file__), root=str(root), go=str(go))
+    writers = [subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True) for _ in range(2)]
+    time.sleep(0.5)
+    go.touch()
+    directories = [w.communicate(timeout=120)[0].strip() for w in writers]
+    assert all(w.returncode == 0 for w in writers)
+    assert sorted(directories) == [str(root / "twice"), str(root / "twice-2")]
+    for directory in directories:
+        files = json.loads((root / directory / "summary.json").read_text())["files"]
+        with open(root / directory / files["mcap"], "rb") as stream:
+            assert sum(1 for _ in make_reader(stream, validate_crcs=True).iter_messages()) > 0

@@ -93,6 +93,15 @@ def test_trajectory_respects_bounds_and_the_rear_foot_constraint(solved, pitcher
     assert np.abs(foot_vel[:, 0]).max() < 1e-5
 
 
+def test_the_lead_foot_is_planted_at_release_and_the_ground_never_pulls_the_rear_foot(solved, pitcher):
+    _, msg, _, _, _ = solved
+    n = len(msg.joints.points)
+    forces = np.reshape(msg.contact_forces, (n, 3, 3))       # lead heel, lead toe, rear foot
+    threshold = pitcher.pitcher.contact["ground_contact_threshold_bw"] * pitcher.body_weight
+    assert forces[-1, :2, 2].sum() >= threshold - 1e-3
+    assert forces[:, 2, 2].min() >= -1e-3
+
+
 def test_dynamics_hold_when_re_evaluated_with_pinocchio(solved, pitcher):
     """rnea(q, v, a) - J_c^T f_c = actuator + muscle torques at every mesh point, with the lead
     sphere forces applied at their contact points (half-way into the overlap, as the model does)."""

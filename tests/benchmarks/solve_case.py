@@ -61,6 +61,8 @@ def main(argv=None):
     fd, t_fd = run("finite differences, limited-memory", args.mesh, cap, args.tolerance, True)
     bound = "" if fd.converged else " (lower bound: the FD run stopped at its cap)"
     print(f"wall-time ratio FD / AD: {t_fd['wall'] / t_ad['wall']:.1f}{bound}")
+    per_iteration = (t_fd["wall"] / max(t_fd["iterations"], 1)) / (t_ad["wall"] / max(t_ad["iterations"], 1))
+    print(f"time-per-iteration ratio FD / AD: {per_iteration:.1f}")
     return 0
 
 

@@ -11,10 +11,8 @@ throw_progress_start: motion_start
 # [attias, Appendix F / Section 3.3, after Hicks et al. 2015, J Biomech Eng 137:020905].
 reserve_excursion_percent: 10.0
 
-# Lead foot "in the air": vertical ground reaction of heel and toe spheres together below this
-# fraction of body weight. Project choice (the smooth contact law never reaches exactly zero;
-# 2 % BW is about 19 N at 97.5 kg, the order of the 10-20 N thresholds used on force plates).
-lead_foot_contact_threshold_bw: 0.02
+# Lead foot "in the air": below the model's ground_contact_threshold_bw (pitch_model's
+# pitcher.yaml, contact), shared with the optimizer's release condition.
 
 # Standard gravity for body weight (BW = m g), m/s^2 [attias, Fig. E3: 97.5 kg = 956.2 N].
 gravity: 9.80665

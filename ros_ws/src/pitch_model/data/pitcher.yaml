@@ -96,6 +96,11 @@ contact:
   constant_contact_force: 1.0e-5  # N
   hertz_smoothing: 300.0     # 1/m
   hunt_crossley_smoothing: 50.0   # s/m
+  # A foot is on the ground when its vertical ground reaction (spheres together) is at least
+  # this share of body weight. Project choice: the smooth contact law never reaches exactly
+  # zero; 2 % BW is about 19 N at 97.5 kg, the order of the 10-20 N thresholds used on force
+  # plates. The analysis uses it for "lead foot in the air", the OCP for "planted at release".
+  ground_contact_threshold_bw: 0.02
   # Rear (right) foot: a point constraint between the plantar point under the distal end of the
   # 3rd metatarsal and a fixed ground point [attias, Section 2.1, Appendix D].
 

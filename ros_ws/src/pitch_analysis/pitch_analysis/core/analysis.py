@@ -28,6 +28,7 @@ from typing import Callable
 import numpy as np
 import yaml
 
+from pitch_model.core.pitcher_data import default_data_file
 from pitch_model.core.share import package_data_file
 
 from .trajectory import Trajectory, TrajectoryError
@@ -68,7 +69,8 @@ class AnalysisSettings:
         data = yaml.safe_load(open(path, encoding="utf-8"))
         if data["throw_progress_start"] != "motion_start":
             raise ValueError(f"throw_progress_start {data['throw_progress_start']!r}: only motion_start is defined")
-        return cls(data["reserve_excursion_percent"], data["lead_foot_contact_threshold_bw"], data["gravity"])
+        contact = yaml.safe_load(open(default_data_file(), encoding="utf-8"))["contact"]
+        return cls(data["reserve_excursion_percent"], contact["ground_contact_threshold_bw"], data["gravity"])
 
 
 @dataclasses.dataclass(frozen=True)

@@ -12,7 +12,8 @@
 
 and ``<output_root>/latest`` then points at it. Every file is written under a temporary name
 and renamed when complete, so a crash, a full disk or Ctrl-C never leaves a broken file under
-a final name; a directory without ``summary.json`` is incomplete.
+a final name; a directory without ``summary.json`` is incomplete. Two analyses of one run at
+the same time (two analysis nodes on one domain) each claim a directory of their own.
 """
 from __future__ import annotations
 
@@ -32,6 +33,7 @@ from .rerun_recording import write_rerun
 from .trajectory import Trajectory
 
 SUMMARY = "summary.json"
+CLAIM = ".analysis"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -42,15 +44,23 @@ class RunOutputs:
 
 
 def run_directory(root: pathlib.Path, run_id: str) -> pathlib.Path:
-    """The directory for this analysis of ``run_id``: the solve's own, unless already analysed."""
+    """The directory for this analysis of ``run_id``: the solve's own, unless already analysed
+    or claimed by another analysis (a concurrent one, or one that died: its directory stays
+    incomplete). The claim is the file ``.analysis``, created exclusively."""
     if not run_id or "/" in run_id or run_id.startswith("."):
         raise ValueError(f"run id {run_id!r} is not a directory name")
-    candidate, k = root / run_id, 1
-    while (candidate / SUMMARY).exists() or (candidate.exists() and not candidate.is_dir()):
+    k = 1
+    while True:
+        candidate = root / (run_id if k == 1 else f"{run_id}-{k}")
         k += 1
-        candidate = root / f"{run_id}-{k}"
-    candidate.mkdir(parents=True, exist_ok=True)
-    return candidate
+        if (candidate.exists() and not candidate.is_dir()) or (candidate / SUMMARY).exists():
+            continue
+        candidate.mkdir(parents=True, exist_ok=True)
+        try:
+            os.close(os.open(candidate / CLAIM, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+        except FileExistsError:
+            continue
+        return candidate
 
 
 def _write_json(path: pathlib.Path, content: dict) -> None:

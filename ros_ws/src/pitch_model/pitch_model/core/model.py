@@ -120,6 +120,11 @@ class PitcherModel:
         """kg, ball included."""
         return float(sum(inertia.mass for inertia in self.pin_model.inertias))
 
+    @property
+    def body_weight(self) -> float:
+        """N: total mass times the model's gravity."""
+        return self.total_mass * float(np.linalg.norm(self.pin_model.gravity.linear))
+
     def standing_height(self) -> float:
         """Vertex height above the soles (m) in the neutral pose (all coordinates zero)."""
         data = self.create_data()

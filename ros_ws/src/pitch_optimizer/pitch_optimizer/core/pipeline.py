@@ -7,7 +7,9 @@ result is converged only if both steps are; a failed step's iterate is still ret
 """
 from __future__ import annotations
 
+import collections
 import dataclasses
+import hashlib
 import time
 
 import numpy as np
@@ -31,11 +33,43 @@ class CaseResult:
     transcription: Transcription
     converged: bool
     status: str
-    wall_time: float                   # s, both steps
+    wall_time: float                   # s, both steps (step 2 only if step 1 was reused)
+    tracking_reused: bool = False      # step 1 came from a TrackingCache: not solved again
 
     @property
     def iterations(self) -> int:
-        return self.tracking.iterations + (self.predictive.iterations if self.predictive else 0)
+        """IPOPT iterations this solve ran (step 1's only if it was solved here)."""
+        own = 0 if self.tracking_reused else self.tracking.iterations
+        return own + (self.predictive.iterations if self.predictive else 0)
+
+
+class TrackingCache:
+    """Converged step-1 solutions of one model, by everything step 1 depends on: the mesh, the
+    reference motion, the effort weights C_i, the tolerance, the iteration limit and the
+    derivative mode. Step 1 does not depend on the target speed or W1-W3, so a node serving many
+    requests solves it once per mesh and reference. Keeps the ``capacity`` most recently used."""
+
+    def __init__(self, capacity: int = 4):
+        self.capacity = capacity
+        self._entries: collections.OrderedDict = collections.OrderedDict()
+
+    @staticmethod
+    def key(*parts) -> str:
+        digest = hashlib.sha256()
+        for part in parts:
+            digest.update(np.ascontiguousarray(part, dtype=float).tobytes())
+        return digest.hexdigest()
+
+    def get(self, key: str):
+        if key in self._entries:
+            self._entries.move_to_end(key)
+        return self._entries.get(key)
+
+    def put(self, key: str, value) -> None:
+        self._entries[key] = value
+        self._entries.move_to_end(key)
+        while len(self._entries) > self.capacity:
+            self._entries.popitem(last=False)
 
 
 def case_weights(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec) -> Weights:
@@ -46,28 +80,38 @@ def case_weights(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec) -> Wei
 
 
 def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, reference: ReferenceMotion | None = None,
-               report=None, tolerance: float = 1e-6, finite_differences: bool = False) -> CaseResult:
-    """Step 1 then step 2 within ``spec.max_wall_time`` and ``spec.max_iterations`` each."""
+               report=None, tolerance: float = 1e-6, finite_differences: bool = False,
+               cache: TrackingCache | None = None) -> CaseResult:
+    """Step 1 then step 2 within ``spec.max_wall_time`` and ``spec.max_iterations`` each. With a
+    ``cache``, a converged step 1 of the same inputs is reused instead of solved again."""
     start = time.perf_counter()
     reference = reference or default_reference(model)
     weights = case_weights(model, muscles, spec)
     c = spec.constants
     t_ref = np.linspace(0.0, reference.time[-1], 200)
     q_ref, _, _ = reference.at(t_ref)
-    tracking = Transcription(model, muscles, weights, Goal(kind="tracking", reference_time=t_ref, reference_q=q_ref),
-                             spec.mesh_intervals, finite_differences)
-    mesh_time = np.linspace(0.0, reference.time[-1], spec.mesh_intervals + 1)
-    guess = tracking.motion_guess(float(reference.time[-1]), *reference.at(mesh_time))
 
     def options(remaining: float, warm: bool) -> SolverOptions:
         return SolverOptions(max_iterations=spec.max_iterations, tolerance=tolerance, constraint_tolerance=tolerance,
                              max_wall_time=max(remaining, 1e-3), warm_start=warm)
 
-    step1 = solve(tracking, guess, options(spec.max_wall_time, False), report, "tracking")
-    if not step1.converged:
-        return CaseResult(spec, step1, None, tracking.unpack(step1.x), tracking, False,
-                          f"tracking: {step1.status}", time.perf_counter() - start)
-    first = tracking.unpack(step1.x)
+    key = TrackingCache.key(spec.mesh_intervals, t_ref, q_ref, weights.actuators, weights.muscles, tolerance,
+                            finite_differences, spec.max_iterations)
+    cached = cache.get(key) if cache is not None else None
+    if cached is None:
+        tracking = Transcription(model, muscles, weights, Goal(kind="tracking", reference_time=t_ref, reference_q=q_ref),
+                                 spec.mesh_intervals, finite_differences)
+        mesh_time = np.linspace(0.0, reference.time[-1], spec.mesh_intervals + 1)
+        guess = tracking.motion_guess(float(reference.time[-1]), *reference.at(mesh_time))
+        step1 = solve(tracking, guess, options(spec.max_wall_time, False), report, "tracking")
+        if not step1.converged:
+            return CaseResult(spec, step1, None, tracking.unpack(step1.x), tracking, False,
+                              f"tracking: {step1.status}", time.perf_counter() - start)
+        first = tracking.unpack(step1.x)
+        if cache is not None:
+            cache.put(key, (step1, first))
+    else:
+        step1, first = cached
     valgus_reference = 1.0
     if spec.w3_valgus:
         valgus_reference = max(float(np.max(first["valgus"])), 1.0)   # M_ref: peak valgus of step 1
@@ -78,9 +122,10 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
         ball_speed_tolerance=c["ball_speed_tolerance"], foot_speed_tolerance=c["foot_speed_tolerance"],
         duration_bounds=tuple(c["duration_bounds"]), elbow_speed_limit=np.radians(c["elbow_speed_limit"]),
         release_cone=np.radians(c["release_cone"]),
+        release_lead_foot_load=model.pitcher.contact["ground_contact_threshold_bw"] * model.body_weight,
     )
     predictive = Transcription(model, muscles, weights, goal, spec.mesh_intervals, finite_differences)
     remaining = spec.max_wall_time - (time.perf_counter() - start)
     step2 = solve(predictive, step1.x, options(remaining, True), report, "predictive")
     return CaseResult(spec, step1, step2, predictive.unpack(step2.x), predictive, step2.converged,
-                      step2.status, time.perf_counter() - start)
+                      step2.status, time.perf_counter() - start, cached is not None)

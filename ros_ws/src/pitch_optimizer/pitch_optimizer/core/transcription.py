@@ -48,6 +48,7 @@ class Goal:
     foot_speed_tolerance: float = 1e-4         # m/s
     duration_bounds: tuple[float, float] = (0.4, 1.0)
     release_cone: float = np.radians(10.0)     # rad, half-angle about +X (home plate) of the release velocity
+    release_lead_foot_load: float = 0.0        # N, least vertical lead-foot ground reaction at release (planted)
     elbow_speed_limit: float = np.radians(3000.0)   # rad/s
     reference_time: np.ndarray | None = None   # tracking: s, and q at those times [n, 34]
     reference_q: np.ndarray | None = None
@@ -78,6 +79,7 @@ class Transcription:
         out = self.node.map(M)(mats["q"], mats["v"], mats["a"], mats["u"], mats["e"], mats["act"], mats["lam"])
         dyn, rate, rear_pos, rear_vel, ball_vel, foot_vel, effort, valgus = out[:8]
         jac_t, rear_acc = out[10], out[11]  # 34 x 3M, 3 x M
+        contact = out[8][:, -2:]            # lead heel and toe forces at release, 3 x 2
 
         def trapz(row):
             return h * (ca.sum2(row) - 0.5 * (row[:, 0] + row[:, -1]))
@@ -106,6 +108,7 @@ class Transcription:
             target = goal.target_ball_speed
             add(ball_speed - target, -goal.ball_speed_tolerance, goal.ball_speed_tolerance)
             add(ball_vel[0, -1] - np.cos(goal.release_cone) * ball_speed, 0.0, np.inf)   # toward home plate
+            add(ca.sum2(contact[2, :]), goal.release_lead_foot_load, np.inf)             # lead foot planted
             add(foot_vel[:, -1], -goal.foot_speed_tolerance, goal.foot_speed_tolerance)
             cost += goal.w1_ball_speed * ((ball_speed - target) / target) ** 2
             cost += goal.w2_foot_speed * (foot_speed / goal.foot_speed_reference) ** 2
@@ -136,6 +139,7 @@ class Transcription:
         upper = {"q": np.tile(m.upper[:, None], M), "v": np.full((34, M), np.inf), "a": np.full((34, M), np.inf),
                  "u": np.ones((34, M)), "e": np.ones((15, M)), "act": np.ones((15, M)), "lam": np.full((3, M), np.inf),
                  "gamma": np.full((3, M), np.inf)}
+        lower["lam"][2] = 0.0   # the ground pushes the rear foot up, never pulls it down
         lower["gamma"][:, -1] = upper["gamma"][:, -1] = 0.0  # one correction per interval: the last column is unused
         elbow = m.names.index("elbow_flexion_r")
         lower["v"][elbow], upper["v"][elbow] = -self.goal.elbow_speed_limit, self.goal.elbow_speed_limit

@@ -7,6 +7,9 @@
 - ``/pitch/trajectory`` (PitchTrajectory; reliable, transient local, depth 1): every finished
   solve, converged or not; ``converged`` false marks a non-converged one as not a valid pitch.
 - ``/pitch/solve_progress`` (SolveProgress): one message per IPOPT iteration.
+- Step 1 (tracking) depends only on the mesh, the reference and the effort weights: the node
+  keeps its converged solutions (TrackingCache) and a later request on the same mesh starts at
+  step 2; iterations and wall time are then step 2's.
 Parameters (config/pitch_optimizer.yaml): mesh_intervals, max_iterations, max_wall_time,
 tolerance, output_root, reference_file (a team's own .mot or .csv tracking reference; empty:
 the published-kinematics fastball). Each solve's arrays are also written atomically to
@@ -34,7 +37,7 @@ from pitch_model.core.share import default_output_root
 from pitch_model.node.model_node import as_float64
 from pitch_model.node.spin import spin
 from pitch_optimizer.core.cases import RequestError, resolve
-from pitch_optimizer.core.pipeline import solve_case
+from pitch_optimizer.core.pipeline import TrackingCache, solve_case
 from pitch_optimizer.core.reference import default_reference, load_reference
 from pitch_optimizer.core.results import save_solution, trajectory_arrays
 
@@ -59,6 +62,7 @@ class PitchOptimizerNode(Node):
         path = self.get_parameter("reference_file").value
         self.reference = load_reference(path, self.model) if path else default_reference(self.model)
         self._busy = threading.Lock()
+        self.tracking_cache = TrackingCache()   # step 1 is the same for every case on one mesh
         self.trajectory_pub = self.create_publisher(PitchTrajectory, "/pitch/trajectory", TRAJECTORY_QOS)
         self.progress_pub = self.create_publisher(SolveProgress, "/pitch/solve_progress", 10)
         self.create_service(SolveCase, "/solve_case", self.on_solve_case, callback_group=ReentrantCallbackGroup())
@@ -94,7 +98,8 @@ class PitchOptimizerNode(Node):
                                 dual_infeasibility=progress.dual_infeasibility, elapsed=progress.elapsed)
             self.progress_pub.publish(msg)
 
-        result = solve_case(self.model, self.muscles, spec, self.reference, report, self.get_parameter("tolerance").value)
+        result = solve_case(self.model, self.muscles, spec, self.reference, report, self.get_parameter("tolerance").value,
+                            cache=self.tracking_cache)
         arrays = trajectory_arrays(self.model, self.muscles, result)
         request_yaml = yaml.safe_dump({"case_id": spec.case_id, **{k: getattr(request, k) for k in OVERRIDES}})
         root = self.get_parameter("output_root").value or default_output_root()
@@ -114,6 +119,8 @@ class PitchOptimizerNode(Node):
         response.output_directory = str(directory)
         verdict = "converged" if result.converged else "NOT converged: not a valid pitch"
         response.message = f"{verdict} ({result.status}); ball {response.achieved_ball_speed:.2f} m/s in {response.motion_duration:.3f} s"
+        if result.tracking_reused:
+            response.message += "; step 1 (tracking) reused from an earlier solve on this mesh"
         self.get_logger().info(f"{run_id}: {response.message}")
         return response
 

@@ -27,8 +27,12 @@ OPTIONS = {  # option -> SolveCase request field (0 = the case's default)
 }
 
 
-def add_request_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--case", type=int, default=1, help="1, 2, 3 (the paper's cases) or 0 (custom, needs --speed)")
+def add_request_arguments(parser: argparse.ArgumentParser, several_cases: bool = False) -> None:
+    """The SolveCase fields as options; ``several_cases``: --case takes a list (solved in turn)."""
+    if several_cases:
+        parser.add_argument("--case", type=int, nargs="+", default=[1], help="cases to solve in turn: 1, 2, 3 (the paper's) or 0 (custom, needs --speed)")
+    else:
+        parser.add_argument("--case", type=int, default=1, help="1, 2, 3 (the paper's cases) or 0 (custom, needs --speed)")
     parser.add_argument("--speed", type=float, default=0.0, help="target ball speed, m/s")
     for name in ("w1", "w2", "w3", "c_shoulder"):
         parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=float, default=0.0, help=f"cost weight {OPTIONS[name]}")
@@ -37,8 +41,10 @@ def add_request_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-wall-time", type=float, default=0.0, help="s, both steps")
 
 
-def request_of(args: argparse.Namespace) -> SolveCase.Request:
-    return SolveCase.Request(case_id=args.case, **{field: getattr(args, option) for option, field in OPTIONS.items()})
+def request_of(args: argparse.Namespace, case: int | None = None) -> SolveCase.Request:
+    """The request of the parsed options, for ``case`` if given (else ``args.case``)."""
+    case = args.case if case is None else case
+    return SolveCase.Request(case_id=case, **{field: getattr(args, option) for option, field in OPTIONS.items()})
 
 
 class ProgressPrinter:

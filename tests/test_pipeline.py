@@ -1,0 +1,36 @@
+"""The two-step solve in the core: step 1 (tracking) reused across cases on one mesh."""
+import numpy as np
+import pytest
+
+from pitch_model.core.muscles import MuscleSet
+from pitch_optimizer.core.cases import resolve
+from pitch_optimizer.core.pipeline import TrackingCache, solve_case
+
+LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 120.0}
+
+
+@pytest.fixture(scope="module")
+def two_cases(pitcher):
+    muscles = MuscleSet.build(pitcher)
+    cache = TrackingCache()
+    first = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache)
+    second = solve_case(pitcher, muscles, resolve(2, {}, LIMITS), tolerance=1e-4, cache=cache)
+    return first, second
+
+
+def test_a_second_case_on_the_same_mesh_starts_from_the_first_ones_tracking_solution(two_cases):
+    first, second = two_cases
+    assert first.tracking.converged and not first.tracking_reused
+    assert second.tracking_reused and second.tracking is first.tracking
+    assert second.iterations == second.predictive.iterations
+    assert first.iterations == first.tracking.iterations + first.predictive.iterations
+
+
+def test_the_cache_keys_on_everything_step_1_depends_on():
+    cache = TrackingCache(capacity=2)
+    base = TrackingCache.key(5, np.zeros(3), 1e-4)
+    assert TrackingCache.key(5, np.zeros(3), 1e-4) == base
+    assert TrackingCache.key(6, np.zeros(3), 1e-4) != base and TrackingCache.key(5, np.ones(3), 1e-4) != base
+    for k in range(3):
+        cache.put(str(k), k)
+    assert cache.get("0") is None and cache.get("1") == 1 and cache.get("2") == 2
