@@ -46,6 +46,10 @@ def run(label: str, mesh: int, wall: float, tolerance: float, finite_differences
     print(f"{label:<34} {result.status:<34} wall {time.perf_counter() - start:7.1f} s, {t['iterations']:5d} iterations, "
           f"{per_it * 1e3:7.1f} ms/iteration, function evaluations {t['function']:6.1f} s of {t['total']:6.1f} s solving, "
           f"peak RSS {rss:6.0f} MiB", flush=True)
+    for name, step in (("tracking", result.tracking), ("predictive", result.predictive)):
+        if step is not None:
+            print(f"  {name:<11} {step.status:<34} {step.iterations:5d} iterations, {step.wall_time:7.1f} s, "
+                  f"function evaluations {step.function_time:6.1f} s", flush=True)
     return result, t
 
 

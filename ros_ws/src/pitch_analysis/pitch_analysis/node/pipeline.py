@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import threading
 
 # Limits for a full solve at the default mesh on a 2-core machine (Case 1: about 1200 IPOPT
 # iterations, 0.6 s each at 50 intervals, 12 min): generous, not the node's 600 s default.
@@ -31,6 +30,7 @@ def main(args=None):
 
     from pitch_analysis.node.analysis_node import PitchAnalysisNode
     from pitch_model.node.model_node import PitchModelNode
+    from pitch_model.node.spin import spin_in_background
     from pitch_optimizer.node.optimizer_node import PitchOptimizerNode
     from pitch_optimizer.node.solve_client import add_request_arguments, report, request_of, solve
 
@@ -50,7 +50,7 @@ def main(args=None):
     executor = MultiThreadedExecutor(num_threads=8)  # a solve, an analysis waiting on model queries, the queries
     for node in [*nodes, client]:
         executor.add_node(node)
-    threading.Thread(target=executor.spin, daemon=True).start()
+    spin_in_background(executor)
     code = 1
     try:
         outputs, failed = [], 0

@@ -92,11 +92,14 @@ class PitchOptimizerNode(Node):
                                f"{spec.mesh_intervals} intervals")
 
         def report(progress):
+            if not self.context.ok():   # shut down (Ctrl-C) mid-solve: stop IPOPT at this iteration
+                return False
             msg = SolveProgress(header=Header(stamp=self.get_clock().now().to_msg()), run_id=run_id, phase=progress.phase,
                                 iteration=progress.iteration, objective=progress.objective,
                                 primal_infeasibility=progress.primal_infeasibility,
                                 dual_infeasibility=progress.dual_infeasibility, elapsed=progress.elapsed)
             self.progress_pub.publish(msg)
+            return True
 
         result = solve_case(self.model, self.muscles, spec, self.reference, report, self.get_parameter("tolerance").value,
                             cache=self.tracking_cache)
@@ -104,6 +107,11 @@ class PitchOptimizerNode(Node):
         request_yaml = yaml.safe_dump({"case_id": spec.case_id, **{k: getattr(request, k) for k in OVERRIDES}})
         root = self.get_parameter("output_root").value or default_output_root()
         directory = save_solution(pathlib.Path(root) / run_id, arrays, result, request_yaml)
+        if not self.context.ok():
+            response.success, response.solver_status = False, result.status
+            response.message = f"interrupted ({result.status}): kept, marked not converged, in {directory}"
+            self.get_logger().warning(f"{run_id}: {response.message}")
+            return response
         header = Header(stamp=self.get_clock().now().to_msg(), frame_id="world")
         self.trajectory_pub.publish(trajectory_message(
             header, run_id, result.converged, result.status, result.solution["objective"], result.iterations,

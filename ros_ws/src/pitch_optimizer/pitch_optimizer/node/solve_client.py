@@ -18,6 +18,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from pitch_interfaces.msg import SolveProgress, UclLoad
 from pitch_interfaces.srv import SolveCase
+from pitch_model.node.spin import spin_in_background
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 OPTIONS = {  # option -> SolveCase request field (0 = the case's default)
@@ -84,7 +85,9 @@ def solve(node: Node, request: SolveCase.Request, analysis_timeout: float = 120.
         future = client.call_async(request)
         done = threading.Event()
         future.add_done_callback(lambda _: done.set())
-        done.wait()
+        while not done.wait(timeout=0.25):   # a timeout lets Ctrl-C reach this thread
+            if not node.context.ok():
+                raise KeyboardInterrupt("ROS was shut down while /solve_case was running")
         response = future.result()
         out.write("\n" if printer.tty else "")
         if not response.run_id:
@@ -132,7 +135,7 @@ def main(args=None):
     node = Node("pitch_solve_client")
     executor = MultiThreadedExecutor()
     executor.add_node(node)
-    threading.Thread(target=executor.spin, daemon=True).start()
+    spin_in_background(executor)
     try:
         response, ucl = solve(node, request_of(options), options.analysis_timeout)
         print(report(response, ucl))
