@@ -19,6 +19,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E
 from pitch_interfaces.msg import PitchTrajectory, UclLoad  # noqa: E402
 from pitch_model.core.model import PitcherModel  # noqa: E402
 from pitch_model.node.describe import call  # noqa: E402
+from pitch_model.node.spin import spin_in_background  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -60,8 +61,7 @@ class RosGraph:
         self.client = Node("test_client", context=self.context)
         for node in [*self.nodes, self.client]:
             self.executor.add_node(node)
-        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
-        self.thread.start()
+        self.thread = spin_in_background(self.executor)
 
     def call(self, srv_type, name, request, timeout=30.0):
         return call(self.client, srv_type, name, request, timeout)

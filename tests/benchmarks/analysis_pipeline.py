@@ -9,13 +9,10 @@ Prints, side by side in one run (ratios matter more than absolute figures on a n
   - the whole: service analysis + MCAP + Rerun (target < 1 s), and with figures and report.
 """
 import os
-import random
 import sys
 import tempfile
 
-os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 100)))
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))   # conftest: its own ROS domain, localhost only
 
 import pathlib  # noqa: E402
 

@@ -8,12 +8,9 @@ Prints, side by side in one run (ratios matter more than absolute figures on a n
   - the same request through the pitch_model node's ROS 2 service (target < 50 ms round trip).
 """
 import os
-import random
 import sys
 
-os.environ.setdefault("ROS_DOMAIN_ID", str(random.randint(1, 100)))
-os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))   # conftest: its own ROS domain, localhost only
 
 import numpy as np  # noqa: E402
 import pinocchio as pin  # noqa: E402

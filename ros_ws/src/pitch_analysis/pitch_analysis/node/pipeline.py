@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import pathlib
 import sys
 
 # Limits for a full solve at the default mesh on a 2-core machine (Case 1: about 1200 IPOPT
@@ -75,8 +76,6 @@ def main(args=None):
 
 def print_study(directories, model, muscles) -> None:
     """The runs on one figure set, next to the first run."""
-    import pathlib
-
     from pitch_analysis.core.figures import write_figures
     from pitch_analysis.core.study import load_study
 

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import threading
 import time
 
 import numpy as np
@@ -19,6 +18,7 @@ from rclpy.node import Node
 from pitch_interfaces.srv import ForwardKinematics, GetModel, InverseDynamics
 from pitch_model.node.model_node import PitchModelNode, as_float64
 from pitch_model.node.service_call import call_and_wait
+from pitch_model.node.spin import spin_in_background
 
 LANDMARKS = ("head_vertex", "shoulder_r", "elbow_r", "ball", "rear_foot", "lead_heel", "lead_toe")
 
@@ -90,8 +90,7 @@ def main(argv=None):
     client = Node("pitch_model_describe")
     for node in [*nodes, client]:
         executor.add_node(node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
-    spinner.start()
+    spin_in_background(executor)
     try:
         print(summary(client))
     finally:
