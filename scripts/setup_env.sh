@@ -50,11 +50,19 @@ export CMAKE_PREFIX_PATH="$VENV${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}"
 WS="$ROOT/ros_ws"
 src_hash="$( (cd "$WS/src" && find . -type f ! -name '*.pyc' -print0 | sort -z | xargs -0 sha256sum) | sha256sum | cut -d' ' -f1)"
 if [ "$(cat "$WS/install/.src_hash" 2>/dev/null)" != "$src_hash-$deps_hash" ]; then
-  _log "colcon build of ros_ws"
-  (cd "$WS" && colcon --log-base log build --symlink-install \
-      --event-handlers console_cohesion- status- summary+ \
-      --cmake-args -DPython3_EXECUTABLE="$VENV/bin/python" -DBUILD_TESTING=OFF >&2)
-  echo "$src_hash-$deps_hash" > "$WS/install/.src_hash"
+  # One build at a time: two shells set up at once would race on the same build tree (a
+  # symlink-install's "File exists"). The second waits, then finds the tree built.
+  mkdir -p "$WS/build"
+  exec 9>"$WS/build/.setup.lock"
+  flock 9
+  if [ "$(cat "$WS/install/.src_hash" 2>/dev/null)" != "$src_hash-$deps_hash" ]; then
+    _log "colcon build of ros_ws"
+    (cd "$WS" && colcon --log-base log build --symlink-install \
+        --event-handlers console_cohesion- status- summary+ \
+        --cmake-args -DPython3_EXECUTABLE="$VENV/bin/python" -DBUILD_TESTING=OFF >&2)
+    echo "$src_hash-$deps_hash" > "$WS/install/.src_hash"
+  fi
+  exec 9>&-
 fi
 
 # colcon's setup scripts read unset variables: relax -u while sourcing.

@@ -15,15 +15,23 @@ def two_cases(pitcher):
     cache = TrackingCache()
     first = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache)
     second = solve_case(pitcher, muscles, resolve(2, {}, LIMITS), tolerance=1e-4, cache=cache)
-    return first, second
+    tight = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, tracking_tolerance=1e-4)
+    return first, second, tight
 
 
 def test_a_second_case_on_the_same_mesh_starts_from_the_first_ones_tracking_solution(two_cases):
-    first, second = two_cases
+    first, second, _ = two_cases
     assert first.tracking.converged and not first.tracking_reused
     assert second.tracking_reused and second.tracking is first.tracking
     assert second.iterations == second.predictive.iterations
     assert first.iterations == first.tracking.iterations + first.predictive.iterations
+
+
+def test_step_1_stops_at_the_tracking_tolerance_not_at_step_2s(two_cases):
+    first, _, tight = two_cases
+    assert not tight.tracking_reused                         # another tracking tolerance: solved again
+    assert tight.tracking.converged
+    assert tight.tracking.iterations > first.tracking.iterations   # 1e-4 takes longer than the default 1e-2
 
 
 def test_the_cache_keys_on_everything_step_1_depends_on():

@@ -6,7 +6,7 @@ from pitch_model.core.actuators import Actuators
 from pitch_model.core.dynamics import forward_kinematics, inverse_dynamics
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.node_model import Weights
-from pitch_optimizer.core.solver import SolverOptions, solve
+from pitch_optimizer.core.solver import SolverOptions, blas_threads, set_blas_threads, solve
 from pitch_optimizer.core.transcription import Goal, Transcription
 
 
@@ -68,3 +68,12 @@ def test_every_iteration_is_reported(held_still):
     assert reports[-1].objective == pytest.approx(result.objective)
     assert reports[-1].primal_infeasibility < 1e-6 and reports[-1].dual_infeasibility < 1e-3
     assert all(b.elapsed >= a.elapsed for a, b in zip(reports, reports[1:]))
+
+
+def test_solve_runs_casadis_openblas_on_the_threads_its_options_ask(held_still):
+    tr, result, _, _, _ = held_still
+    assert set_blas_threads(2) and blas_threads() == 2     # the PyPI CasADi bundles OpenBLAS
+    solve(tr, result.x, SolverOptions(max_iterations=1, max_wall_time=60))
+    assert blas_threads() == 1                              # the default: MUMPS on one thread
+    solve(tr, result.x, SolverOptions(max_iterations=1, max_wall_time=60, blas_threads=0))
+    assert blas_threads() == 1                              # 0 leaves it as it is

@@ -34,10 +34,10 @@ def timings(result) -> dict:
     return out
 
 
-def run(label: str, mesh: int, wall: float, tolerance: float, finite_differences: bool):
+def run(label: str, mesh: int, wall: float, tolerance: float, finite_differences: bool, iterations: int = 3000):
     model = PitcherModel.build()
     muscles = MuscleSet.build(model)
-    spec = resolve(1, {"mesh_intervals": mesh, "max_wall_time": wall}, {"mesh_intervals": mesh, "max_iterations": 3000, "max_wall_time": wall})
+    spec = resolve(1, {"mesh_intervals": mesh, "max_wall_time": wall}, {"mesh_intervals": mesh, "max_iterations": iterations, "max_wall_time": wall})
     start = time.perf_counter()
     result = solve_case(model, muscles, spec, tolerance=tolerance, finite_differences=finite_differences)
     t = timings(result)
@@ -62,7 +62,8 @@ def main(argv=None):
     print(f"Case 1 (41.6 m/s), {args.mesh} intervals, cold start (tracking then predictive), tol {args.tolerance}")
     ad, t_ad = run("exact derivatives (CasADi AD)", args.mesh, 3600.0, args.tolerance, False)
     cap = args.fd_cap * t_ad["wall"]
-    fd, t_fd = run("finite differences, limited-memory", args.mesh, cap, args.tolerance, True)
+    # No iteration limit of its own: only the wall-time cap stops it, so a capped ratio is >= fd_cap.
+    fd, t_fd = run("finite differences, limited-memory", args.mesh, cap, args.tolerance, True, iterations=10 ** 6)
     bound = "" if fd.converged else " (lower bound: the FD run stopped at its cap)"
     print(f"wall-time ratio FD / AD: {t_fd['wall'] / t_ad['wall']:.1f}{bound}")
     per_iteration = (t_fd["wall"] / max(t_fd["iterations"], 1)) / (t_ad["wall"] / max(t_ad["iterations"], 1))

@@ -17,10 +17,6 @@ import os
 import pathlib
 import sys
 
-# Limits for a full solve at the default mesh on a 2-core machine (Case 1: about 1200 IPOPT
-# iterations, 0.6 s each at 50 intervals, 12 min): generous, not the node's 600 s default.
-MAIN_JOB_LIMITS = {"max_iterations": 3000, "max_wall_time": 3600.0}
-
 
 def main(args=None):
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
@@ -40,9 +36,6 @@ def main(args=None):
     parser.add_argument("--output-root", default="", help="run directories (default: $PITCH_OUTPUT_ROOT or runs/)")
     parser.add_argument("--rerun-url", default="", help="also stream to a running Rerun viewer at this gRPC URL")
     options = parser.parse_args(args)
-    for name, value in MAIN_JOB_LIMITS.items():
-        if not getattr(options, name):
-            setattr(options, name, value)
     rclpy.init()
     root = [Parameter("output_root", value=options.output_root)]
     nodes = [PitchModelNode(), PitchOptimizerNode(parameter_overrides=root),

@@ -4,6 +4,11 @@ Step 1 tracks the reference pitch (sum of squared joint-angle errors, as MocoTra
 from a guess that follows the reference with inverse-dynamics controls; step 2 solves the
 predictive problem (Eq. (1), or Eq. (3) with the valgus term) warm-started from step 1. The
 result is converged only if both steps are; a failed step's iterate is still returned, marked.
+
+Step 1 only makes step 2's initial guess, so it stops at a loose ``tracking_tolerance`` (1e-2
+on the NLP error, the constraint violation and the complementarity), not at step 2's. Measured
+on Case 1 (README, Results): from a step 1 solved to 1e-6, step 2 settled in local optima of
+2.6 to 3.9 times the objective it reaches from the loose one, in as many iterations or more.
 """
 from __future__ import annotations
 
@@ -45,7 +50,7 @@ class CaseResult:
 
 class TrackingCache:
     """Converged step-1 solutions of one model, by everything step 1 depends on: the mesh, the
-    reference motion, the effort weights C_i, the tolerance, the iteration limit and the
+    reference motion, the effort weights C_i, the tracking tolerance, the iteration limit and the
     derivative mode. Step 1 does not depend on the target speed or W1-W3, so a node serving many
     requests solves it once per mesh and reference. Keeps the ``capacity`` most recently used."""
 
@@ -81,9 +86,10 @@ def case_weights(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec) -> Wei
 
 def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, reference: ReferenceMotion | None = None,
                report=None, tolerance: float = 1e-6, finite_differences: bool = False,
-               cache: TrackingCache | None = None) -> CaseResult:
-    """Step 1 then step 2 within ``spec.max_wall_time`` and ``spec.max_iterations`` each. With a
-    ``cache``, a converged step 1 of the same inputs is reused instead of solved again."""
+               cache: TrackingCache | None = None, tracking_tolerance: float = 1e-2) -> CaseResult:
+    """Step 1 (to ``tracking_tolerance``) then step 2 (to ``tolerance``) within
+    ``spec.max_wall_time`` and ``spec.max_iterations`` each. With a ``cache``, a converged step 1
+    of the same inputs is reused instead of solved again."""
     start = time.perf_counter()
     reference = reference or default_reference(model)
     weights = case_weights(model, muscles, spec)
@@ -91,11 +97,7 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     t_ref = np.linspace(0.0, reference.time[-1], 200)
     q_ref, _, _ = reference.at(t_ref)
 
-    def options(remaining: float, warm: bool) -> SolverOptions:
-        return SolverOptions(max_iterations=spec.max_iterations, tolerance=tolerance, constraint_tolerance=tolerance,
-                             max_wall_time=max(remaining, 1e-3), warm_start=warm)
-
-    key = TrackingCache.key(spec.mesh_intervals, t_ref, q_ref, weights.actuators, weights.muscles, tolerance,
+    key = TrackingCache.key(spec.mesh_intervals, t_ref, q_ref, weights.actuators, weights.muscles, tracking_tolerance,
                             finite_differences, spec.max_iterations)
     cached = cache.get(key) if cache is not None else None
     if cached is None:
@@ -103,7 +105,10 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
                                  spec.mesh_intervals, finite_differences)
         mesh_time = np.linspace(0.0, reference.time[-1], spec.mesh_intervals + 1)
         guess = tracking.motion_guess(float(reference.time[-1]), *reference.at(mesh_time))
-        step1 = solve(tracking, guess, options(spec.max_wall_time, False), report, "tracking")
+        loose = SolverOptions(max_iterations=spec.max_iterations, tolerance=tracking_tolerance,
+                              constraint_tolerance=tracking_tolerance, complementarity_tolerance=tracking_tolerance,
+                              max_wall_time=spec.max_wall_time)
+        step1 = solve(tracking, guess, loose, report, "tracking")
         if not step1.converged:
             return CaseResult(spec, step1, None, tracking.unpack(step1.x), tracking, False,
                               f"tracking: {step1.status}", time.perf_counter() - start)
@@ -126,6 +131,8 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     )
     predictive = Transcription(model, muscles, weights, goal, spec.mesh_intervals, finite_differences)
     remaining = spec.max_wall_time - (time.perf_counter() - start)
-    step2 = solve(predictive, step1.x, options(remaining, True), report, "predictive")
+    tight = SolverOptions(max_iterations=spec.max_iterations, tolerance=tolerance, constraint_tolerance=tolerance,
+                          max_wall_time=max(remaining, 1e-3), warm_start=True)
+    step2 = solve(predictive, step1.x, tight, report, "predictive")
     return CaseResult(spec, step1, step2, predictive.unpack(step2.x), predictive, step2.converged,
                       step2.status, time.perf_counter() - start, cached is not None)

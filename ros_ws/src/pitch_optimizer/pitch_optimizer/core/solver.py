@@ -5,10 +5,18 @@ second derivatives are exact, no finite differences. The SX node function is exp
 NLP (``expand``), which evaluates faster than the MX graph (not with a finite-difference node
 function, which stays a black box; IPOPT then approximates the Hessian, limited-memory). MUMPS is the linear solver (HSL is
 not available here). The options are parameters of :func:`solve`, not literals.
+
+MUMPS runs on the OpenBLAS that CasADi bundles, which starts a thread per core by default. On
+these 2-core machines the threads gain no wall time and cost half as much CPU again, which a
+second solve or the ROS nodes need (``tests/benchmarks/blas_threads.py``): :func:`solve` sets
+``SolverOptions.blas_threads`` (1) first.
 """
 from __future__ import annotations
 
+import ctypes
 import dataclasses
+import functools
+import pathlib
 import time
 
 import casadi as ca
@@ -23,9 +31,11 @@ class SolverOptions:
     max_iterations: int = 1000
     tolerance: float = 1e-6
     constraint_tolerance: float = 1e-6
+    complementarity_tolerance: float | None = None   # IPOPT's compl_inf_tol; None: IPOPT's default
     max_wall_time: float = 600.0      # s
     warm_start: bool = False          # start close to x0 (small bound push, small mu)
     print_level: int = 0
+    blas_threads: int = 1             # threads of CasADi's OpenBLAS (MUMPS's dense kernels); 0: leave as is
 
 
 @dataclasses.dataclass(frozen=True)
@@ -40,6 +50,28 @@ class SolveResult:
                                       # wall_time: linear algebra, IPOPT itself, progress reports)
 
 
+@functools.cache
+def _casadi_openblas():
+    """CasADi's bundled OpenBLAS (loaded with casadi), or None where CasADi links another BLAS."""
+    found = sorted(pathlib.Path(ca.__file__).parent.glob("libcasadi-tp-openblas*"))
+    return ctypes.CDLL(str(found[0])) if found else None
+
+
+def set_blas_threads(threads: int) -> bool:
+    """Set the thread count of CasADi's OpenBLAS for this process; False if it has none."""
+    library = _casadi_openblas()
+    if library is None:
+        return False
+    library.openblas_set_num_threads(int(threads))
+    return True
+
+
+def blas_threads() -> int | None:
+    """The thread count of CasADi's OpenBLAS now, or None if it has none."""
+    library = _casadi_openblas()
+    return None if library is None else int(library.openblas_get_num_threads())
+
+
 def solve(tr: Transcription, x0: np.ndarray, options: SolverOptions = SolverOptions(), report=None, phase: str = "") -> SolveResult:
     """Solve from ``x0``; ``converged`` is True only for IPOPT's Solve_Succeeded. ``report``,
     if given, receives a :class:`~pitch_optimizer.core.progress.Progress` after every iteration
@@ -52,8 +84,12 @@ def solve(tr: Transcription, x0: np.ndarray, options: SolverOptions = SolverOpti
         "linear_solver": "mumps",
         "print_level": options.print_level,
     }
+    if options.complementarity_tolerance is not None:
+        ipopt["compl_inf_tol"] = options.complementarity_tolerance
     if options.warm_start:
         ipopt.update({"bound_push": 1e-8, "bound_frac": 1e-8, "mu_init": 1e-4})
+    if options.blas_threads:
+        set_blas_threads(options.blas_threads)
     opts = {"expand": not tr.finite_differences, "print_time": False, "ipopt": ipopt}
     if tr.finite_differences:  # no exact Hessian through a black box
         ipopt["hessian_approximation"] = "limited-memory"

@@ -7,11 +7,11 @@
 - ``/pitch/trajectory`` (PitchTrajectory; reliable, transient local, depth 1): every finished
   solve, converged or not; ``converged`` false marks a non-converged one as not a valid pitch.
 - ``/pitch/solve_progress`` (SolveProgress): one message per IPOPT iteration.
-- Step 1 (tracking) depends only on the mesh, the reference and the effort weights: the node
-  keeps its converged solutions (TrackingCache) and a later request on the same mesh starts at
-  step 2; iterations and wall time are then step 2's.
+- Step 1 (tracking) depends only on the mesh, the reference, the effort weights and the
+  tracking tolerance: the node keeps its converged solutions (TrackingCache) and a later
+  request on the same mesh starts at step 2; iterations and wall time are then step 2's.
 Parameters (config/pitch_optimizer.yaml): mesh_intervals, max_iterations, max_wall_time,
-tolerance, output_root, reference_file (a team's own .mot or .csv tracking reference; empty:
+tolerance (step 2), tracking_tolerance (step 1), output_root, reference_file (a team's own .mot or .csv tracking reference; empty:
 the published-kinematics fastball). Each solve's arrays are also written atomically to
 ``<output_root>/<run_id>/solution.npz``.
 """
@@ -50,9 +50,10 @@ class PitchOptimizerNode(Node):
     def __init__(self, **kwargs):
         super().__init__("pitch_optimizer", **kwargs)
         self.declare_parameter("mesh_intervals", 50)
-        self.declare_parameter("max_iterations", 1000)
-        self.declare_parameter("max_wall_time", 600.0)
+        self.declare_parameter("max_iterations", 3000)
+        self.declare_parameter("max_wall_time", 1800.0)
         self.declare_parameter("tolerance", 1e-6)
+        self.declare_parameter("tracking_tolerance", 1e-2)
         self.declare_parameter("output_root", "")
         self.declare_parameter("height", 1.905)
         self.declare_parameter("body_mass", 97.5)
@@ -102,7 +103,7 @@ class PitchOptimizerNode(Node):
             return True
 
         result = solve_case(self.model, self.muscles, spec, self.reference, report, self.get_parameter("tolerance").value,
-                            cache=self.tracking_cache)
+                            cache=self.tracking_cache, tracking_tolerance=self.get_parameter("tracking_tolerance").value)
         arrays = trajectory_arrays(self.model, self.muscles, result)
         request_yaml = yaml.safe_dump({"case_id": spec.case_id, **{k: getattr(request, k) for k in OVERRIDES}})
         root = self.get_parameter("output_root").value or default_output_root()
