@@ -2,9 +2,9 @@
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/blas_threads.py [--mesh 20]
 [--iterations 120]`. Runs the same step-1 (tracking) solve for a fixed number of IPOPT
-iterations with each thread count, alternately, and prints IPOPT's wall time and the CPU time of
-the whole call (all threads of the process; the NLP build, the same for both, included) per
-iteration, and their ratios. The optimizer uses one thread
+iterations with each thread count, alternately, and prints per iteration IPOPT's wall time and
+its CPU time (all threads of the process: the call's CPU time less the NLP build, which runs on
+one thread), and their ratios. The optimizer uses one thread
 (``SolverOptions.blas_threads``): what the extra threads cost in CPU, a second solve or the
 ROS nodes on the same 2 cores do not get.
 """
@@ -45,10 +45,11 @@ def main(argv=None):
     per_iteration = {}
     for _ in range(args.repeats):
         for threads in (1, cores):
-            cpu = time.process_time()
+            cpu, call = time.process_time(), time.perf_counter()
             result = solve(tracking, guess, SolverOptions(max_iterations=args.iterations, max_wall_time=3600.0,
                                                           blas_threads=threads))
-            cpu, wall = time.process_time() - cpu, result.wall_time
+            wall, build = result.wall_time, time.perf_counter() - call - result.wall_time
+            cpu = time.process_time() - cpu - build
             n = max(result.iterations, 1)
             per_iteration.setdefault(threads, []).append((wall / n, cpu / n))
             print(f"  OpenBLAS threads {threads}: {result.iterations} iterations, IPOPT wall {wall:6.1f} s "

@@ -7,9 +7,10 @@ function, which stays a black box; IPOPT then approximates the Hessian, limited-
 not available here). The options are parameters of :func:`solve`, not literals.
 
 MUMPS runs on the OpenBLAS that CasADi bundles, which starts a thread per core by default. On
-these 2-core machines the threads gain no wall time and cost half as much CPU again, which a
-second solve or the ROS nodes need (``tests/benchmarks/blas_threads.py``): :func:`solve` sets
-``SolverOptions.blas_threads`` (1) first.
+these 2-core machines a second thread saves 7 % of IPOPT's wall time at 50 intervals and costs
+73 % more CPU, which a second solve or the ROS nodes need (``tests/benchmarks/blas_threads.py``),
+and the thread count changes the rounding, hence the solution: :func:`solve` sets
+``SolverOptions.blas_threads`` (1) first, so a case gives the same pitch on any machine.
 """
 from __future__ import annotations
 
