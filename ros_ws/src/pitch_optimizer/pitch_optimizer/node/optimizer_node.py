@@ -11,8 +11,8 @@
   tracking tolerance: the node keeps its converged solutions (TrackingCache) and a later
   request on the same mesh starts at step 2; iterations and wall time are then step 2's.
 Parameters (config/pitch_optimizer.yaml): mesh_intervals, max_iterations, max_wall_time,
-tolerance (step 2), tracking_tolerance (step 1), output_root, reference_file (a team's own .mot or .csv tracking reference; empty:
-the published-kinematics fastball). Each solve's arrays are also written atomically to
+tolerance (step 2), tracking_tolerance (step 1), output_root, reference_file (a team's own .mot
+or .csv tracking reference; empty: the published-kinematics fastball). Each solve's arrays are also written atomically to
 ``<output_root>/<run_id>/solution.npz``.
 """
 from __future__ import annotations
