@@ -28,7 +28,7 @@ from typing import Callable
 import numpy as np
 import yaml
 
-from pitch_model.core.pitcher_data import default_data_file
+from pitch_model.core.pitcher_data import load_spec
 from pitch_model.core.share import package_data_file
 
 from .trajectory import Trajectory, TrajectoryError
@@ -66,10 +66,11 @@ class AnalysisSettings:
     @classmethod
     def load(cls, path=None) -> "AnalysisSettings":
         path = path or package_data_file("pitch_analysis", "analysis.yaml", __file__)
-        data = yaml.safe_load(open(path, encoding="utf-8"))
+        with open(path, encoding="utf-8") as stream:
+            data = yaml.safe_load(stream)
         if data["throw_progress_start"] != "motion_start":
             raise ValueError(f"throw_progress_start {data['throw_progress_start']!r}: only motion_start is defined")
-        contact = yaml.safe_load(open(default_data_file(), encoding="utf-8"))["contact"]
+        contact = load_spec()["contact"]
         return cls(data["reserve_excursion_percent"], contact["ground_contact_threshold_bw"], data["gravity"])
 
 
