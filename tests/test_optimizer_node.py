@@ -70,16 +70,18 @@ def test_a_solve_stopped_by_its_iteration_limit_is_reported_and_published_as_not
 
 
 def test_a_second_request_while_solving_is_answered_busy(graph):
-    results = {}
+    results, iterating = {}, threading.Event()
+    progress = graph.client.create_subscription(SolveProgress, "/pitch/solve_progress", lambda _: iterating.set(), 100)
 
     def first():
         results["first"] = graph.call(SolveCase, "/solve_case", SolveCase.Request(case_id=1, mesh_intervals=5, max_iterations=40), timeout=180)
 
     thread = threading.Thread(target=first)
     thread.start()
-    time.sleep(3.0)  # the first solve is building or iterating
+    assert iterating.wait(timeout=120)   # the first solve reports its first iteration: 40 more to go
     second = graph.call(SolveCase, "/solve_case", SolveCase.Request(case_id=2, mesh_intervals=5, max_iterations=1))
     thread.join(timeout=200)
+    graph.client.destroy_subscription(progress)
     assert not second.success and "busy" in second.message
     assert "first" in results and results["first"].run_id
 
@@ -109,3 +111,16 @@ def test_the_solve_client_reports_a_refusal_and_its_options_map_to_the_request(g
     assert not response.success and ucl is None
     text = report(response, ucl)
     assert text.startswith("FAILED / NOT CONVERGED: refused:") and "target_ball_speed" in text
+
+
+def test_an_unknown_hessian_parameter_stops_the_node_at_start():
+    import rclpy
+    from rclpy.parameter import Parameter
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    try:
+        with pytest.raises(ValueError, match="tracking_hessian_approximation"):
+            PitchOptimizerNode(context=context, parameter_overrides=[Parameter("tracking_hessian_approximation", value="bfgs")])
+    finally:
+        rclpy.shutdown(context=context)

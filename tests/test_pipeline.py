@@ -15,12 +15,14 @@ def two_cases(pitcher):
     cache = TrackingCache()
     first = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache)
     second = solve_case(pitcher, muscles, resolve(2, {}, LIMITS), tolerance=1e-4, cache=cache)
-    tight = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, tracking_tolerance=1e-4)
-    return first, second, tight
+    tight = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, tracking_tolerance=1e-3)
+    exact = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache,
+                       tracking_hessian_approximation="exact")
+    return first, second, tight, exact
 
 
 def test_a_second_case_on_the_same_mesh_starts_from_the_first_ones_tracking_solution(two_cases):
-    first, second, _ = two_cases
+    first, second, _, _ = two_cases
     assert first.tracking.converged and not first.tracking_reused
     assert second.tracking_reused and second.tracking is first.tracking
     assert second.iterations == second.predictive.iterations
@@ -28,10 +30,17 @@ def test_a_second_case_on_the_same_mesh_starts_from_the_first_ones_tracking_solu
 
 
 def test_step_1_stops_at_the_tracking_tolerance_not_at_step_2s(two_cases):
-    first, _, tight = two_cases
+    first, _, tight, _ = two_cases
     assert not tight.tracking_reused                         # another tracking tolerance: solved again
     assert tight.tracking.converged
-    assert tight.tracking.iterations > first.tracking.iterations   # 1e-4 takes longer than the default 1e-2
+    assert tight.tracking.iterations > first.tracking.iterations   # 1e-3 takes longer than the default 1e-2
+
+
+def test_step_1_runs_a_limited_memory_hessian_and_step_2_the_exact_one_by_default(two_cases):
+    first, _, _, exact = two_cases
+    assert first.tracking.hessian_evaluations == 0 and first.predictive.hessian_evaluations > 0
+    assert not exact.tracking_reused                         # another step-1 Hessian: solved again
+    assert exact.tracking.converged and exact.tracking.hessian_evaluations > 0
 
 
 def test_the_cache_keys_on_everything_step_1_depends_on():

@@ -77,3 +77,19 @@ def test_solve_runs_casadis_openblas_on_the_threads_its_options_ask(held_still):
     assert blas_threads() == 1                              # the default: MUMPS on one thread
     solve(tr, result.x, SolverOptions(max_iterations=1, max_wall_time=60, blas_threads=0))
     assert blas_threads() == 1                              # 0 leaves it as it is
+
+
+def test_limited_memory_solves_without_evaluating_a_hessian(held_still):
+    tr, exact, _, _, _ = held_still
+    assert exact.hessian_evaluations > 0                    # the default: CasADi's exact Hessian
+    loose = SolverOptions(max_iterations=300, max_wall_time=120, tolerance=1e-2, constraint_tolerance=1e-2,
+                          complementarity_tolerance=1e-2, hessian_approximation="limited-memory")   # as step 1
+    result = solve(tr, tr.static_guess(0.7), loose)
+    assert result.converged, result.status
+    assert result.hessian_evaluations == 0
+    assert np.abs(tr.unpack(result.x)["q"] - tr.unpack(exact.x)["q"]).max() < 0.05
+
+
+def test_an_unknown_hessian_approximation_is_refused():
+    with pytest.raises(ValueError, match="hessian_approximation"):
+        SolverOptions(hessian_approximation="bfgs")

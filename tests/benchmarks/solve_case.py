@@ -7,8 +7,10 @@ function evaluations against the rest (linear algebra and IPOPT itself), and pea
 
 The finite-difference variant is the way Moco treats an OpenSim model: the mesh-point model
 is a black box whose derivatives come from finite differences (CasADi's ``enable_fd``), so no
-exact Hessian exists and IPOPT runs limited-memory. Its wall time is capped at ``--fd-cap``
-times the AD run's (the ratio is then a lower bound, printed as such).
+exact Hessian exists and IPOPT runs limited-memory in both steps. Its wall time is capped at
+``--fd-cap`` times the AD run's (the ratio is then a lower bound, printed as such). The AD run
+uses the pipeline's defaults: limited-memory in step 1, so step 1 compares the two derivative
+modes under the same IPOPT algorithm (its ratio is printed too), and the exact Hessian in step 2.
 """
 from __future__ import annotations
 
@@ -68,6 +70,11 @@ def main(argv=None):
     print(f"wall-time ratio FD / AD: {t_fd['wall'] / t_ad['wall']:.1f}{bound}")
     per_iteration = (t_fd["wall"] / max(t_fd["iterations"], 1)) / (t_ad["wall"] / max(t_ad["iterations"], 1))
     print(f"time-per-iteration ratio FD / AD: {per_iteration:.1f}")
+    if fd.tracking.converged:
+        a, f = ad.tracking, fd.tracking
+        step1 = (f.wall_time / max(f.iterations, 1)) / (a.wall_time / max(a.iterations, 1))
+        print(f"step 1 (limited-memory in both): wall-time ratio FD / AD {f.wall_time / a.wall_time:.1f}, "
+              f"per iteration {step1:.1f}")
     return 0
 
 

@@ -9,6 +9,13 @@ Step 1 only makes step 2's initial guess, so it stops at a loose ``tracking_tole
 on the NLP error, the constraint violation and the complementarity), not at step 2's. Measured
 on Case 1 (README, Results): from a step 1 solved to 1e-6, step 2 settled in local optima of
 2.6 to 3.9 times the objective it reaches from the loose one, in as many iterations or more.
+
+Step 1 also runs IPOPT's limited-memory Hessian by default (``tracking_hessian_approximation``),
+step 2 the exact one (``hessian_approximation``). Measured on Case 1 at 50 intervals (README,
+Speed): with the exact Hessian step 1 took 459 iterations and ended at a tracking objective of
+about 1.2; limited-memory took 135 iterations, a third of the time per iteration and no Hessian
+to build, and tracked the reference closer (0.025). Step 2 with limited-memory crawls (1700
+iterations without converging), so it keeps the exact Hessian.
 """
 from __future__ import annotations
 
@@ -25,7 +32,7 @@ from pitch_model.core.muscles import MuscleSet
 from .cases import CaseSpec
 from .node_model import Weights
 from .reference import ReferenceMotion, default_reference
-from .solver import SolveResult, SolverOptions, solve
+from .solver import HESSIAN_APPROXIMATIONS, SolveResult, SolverOptions, solve
 from .transcription import Goal, Transcription
 
 
@@ -50,8 +57,8 @@ class CaseResult:
 
 class TrackingCache:
     """Converged step-1 solutions of one model, by everything step 1 depends on: the mesh, the
-    reference motion, the effort weights C_i, the tracking tolerance, the iteration limit and the
-    derivative mode. Step 1 does not depend on the target speed or W1-W3, so a node serving many
+    reference motion, the effort weights C_i, the tracking tolerance and Hessian, the iteration
+    limit and the derivative mode. Step 1 does not depend on the target speed or W1-W3, so a node serving many
     requests solves it once per mesh and reference. Keeps the ``capacity`` most recently used."""
 
     def __init__(self, capacity: int = 4):
@@ -86,10 +93,12 @@ def case_weights(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec) -> Wei
 
 def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, reference: ReferenceMotion | None = None,
                report=None, tolerance: float = 1e-6, finite_differences: bool = False,
-               cache: TrackingCache | None = None, tracking_tolerance: float = 1e-2) -> CaseResult:
-    """Step 1 (to ``tracking_tolerance``) then step 2 (to ``tolerance``) within
-    ``spec.max_wall_time`` and ``spec.max_iterations`` each. With a ``cache``, a converged step 1
-    of the same inputs is reused instead of solved again."""
+               cache: TrackingCache | None = None, tracking_tolerance: float = 1e-2,
+               tracking_hessian_approximation: str = "limited-memory", hessian_approximation: str = "exact") -> CaseResult:
+    """Step 1 (to ``tracking_tolerance``, IPOPT's ``tracking_hessian_approximation``) then step 2
+    (to ``tolerance``, ``hessian_approximation``) within ``spec.max_wall_time`` and
+    ``spec.max_iterations`` each. With a ``cache``, a converged step 1 of the same inputs is
+    reused instead of solved again."""
     start = time.perf_counter()
     reference = reference or default_reference(model)
     weights = case_weights(model, muscles, spec)
@@ -97,17 +106,20 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     t_ref = np.linspace(0.0, reference.time[-1], 200)
     q_ref, _, _ = reference.at(t_ref)
 
+    loose = SolverOptions(max_iterations=spec.max_iterations, tolerance=tracking_tolerance,
+                          constraint_tolerance=tracking_tolerance, complementarity_tolerance=tracking_tolerance,
+                          max_wall_time=spec.max_wall_time, hessian_approximation=tracking_hessian_approximation)
+    tight = SolverOptions(max_iterations=spec.max_iterations, tolerance=tolerance, constraint_tolerance=tolerance,
+                          warm_start=True, hessian_approximation=hessian_approximation)
     key = TrackingCache.key(spec.mesh_intervals, t_ref, q_ref, weights.actuators, weights.muscles, tracking_tolerance,
-                            finite_differences, spec.max_iterations)
+                            finite_differences, spec.max_iterations,
+                            HESSIAN_APPROXIMATIONS.index(tracking_hessian_approximation))
     cached = cache.get(key) if cache is not None else None
     if cached is None:
         tracking = Transcription(model, muscles, weights, Goal(kind="tracking", reference_time=t_ref, reference_q=q_ref),
                                  spec.mesh_intervals, finite_differences)
         mesh_time = np.linspace(0.0, reference.time[-1], spec.mesh_intervals + 1)
         guess = tracking.motion_guess(float(reference.time[-1]), *reference.at(mesh_time))
-        loose = SolverOptions(max_iterations=spec.max_iterations, tolerance=tracking_tolerance,
-                              constraint_tolerance=tracking_tolerance, complementarity_tolerance=tracking_tolerance,
-                              max_wall_time=spec.max_wall_time)
         step1 = solve(tracking, guess, loose, report, "tracking")
         if not step1.converged:
             return CaseResult(spec, step1, None, tracking.unpack(step1.x), tracking, False,
@@ -131,8 +143,6 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     )
     predictive = Transcription(model, muscles, weights, goal, spec.mesh_intervals, finite_differences)
     remaining = spec.max_wall_time - (time.perf_counter() - start)
-    tight = SolverOptions(max_iterations=spec.max_iterations, tolerance=tolerance, constraint_tolerance=tolerance,
-                          max_wall_time=max(remaining, 1e-3), warm_start=True)
-    step2 = solve(predictive, step1.x, tight, report, "predictive")
+    step2 = solve(predictive, step1.x, dataclasses.replace(tight, max_wall_time=max(remaining, 1e-3)), report, "predictive")
     return CaseResult(spec, step1, step2, predictive.unpack(step2.x), predictive, step2.converged,
                       step2.status, time.perf_counter() - start, cached is not None)

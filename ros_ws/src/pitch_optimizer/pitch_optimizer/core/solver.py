@@ -3,8 +3,11 @@
 CasADi differentiates the whole NLP algorithmically (skeleton, muscles, contact): first and
 second derivatives are exact, no finite differences. The SX node function is expanded into the
 NLP (``expand``), which evaluates faster than the MX graph (not with a finite-difference node
-function, which stays a black box; IPOPT then approximates the Hessian, limited-memory). MUMPS is the linear solver (HSL is
-not available here). The options are parameters of :func:`solve`, not literals.
+function, which stays a black box). ``SolverOptions.hessian_approximation`` chooses IPOPT's
+Hessian: "exact" (CasADi's) or "limited-memory" (IPOPT's L-BFGS from the exact gradients, as
+Moco's default; no Hessian is built or evaluated, and the only choice with finite differences).
+MUMPS is the linear solver (HSL is not available here). The options are parameters of
+:func:`solve`, not literals.
 
 MUMPS runs on the OpenBLAS that CasADi bundles, which starts a thread per core by default. On
 these 2-core machines a second thread saves 7 % of IPOPT's wall time at 50 intervals and costs
@@ -27,6 +30,9 @@ from .progress import IterationReporter
 from .transcription import Transcription
 
 
+HESSIAN_APPROXIMATIONS = ("exact", "limited-memory")
+
+
 @dataclasses.dataclass(frozen=True)
 class SolverOptions:
     max_iterations: int = 1000
@@ -37,6 +43,12 @@ class SolverOptions:
     warm_start: bool = False          # start close to x0 (small bound push, small mu)
     print_level: int = 0
     blas_threads: int = 1             # threads of CasADi's OpenBLAS (MUMPS's dense kernels); 0: leave as is
+    hessian_approximation: str = "exact"   # or "limited-memory" (IPOPT's L-BFGS)
+
+    def __post_init__(self):
+        if self.hessian_approximation not in HESSIAN_APPROXIMATIONS:
+            raise ValueError(f"hessian_approximation must be one of {HESSIAN_APPROXIMATIONS}, "
+                             f"not {self.hessian_approximation!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -49,6 +61,7 @@ class SolveResult:
     wall_time: float                  # s
     function_time: float              # s in the NLP's functions and derivatives (the rest of
                                       # wall_time: linear algebra, IPOPT itself, progress reports)
+    hessian_evaluations: int = 0      # calls of the exact Hessian (0 with limited-memory)
 
 
 @functools.cache
@@ -84,6 +97,7 @@ def solve(tr: Transcription, x0: np.ndarray, options: SolverOptions = SolverOpti
         "max_wall_time": options.max_wall_time,
         "linear_solver": "mumps",
         "print_level": options.print_level,
+        "hessian_approximation": "limited-memory" if tr.finite_differences else options.hessian_approximation,
     }
     if options.complementarity_tolerance is not None:
         ipopt["compl_inf_tol"] = options.complementarity_tolerance
@@ -92,8 +106,6 @@ def solve(tr: Transcription, x0: np.ndarray, options: SolverOptions = SolverOpti
     if options.blas_threads:
         set_blas_threads(options.blas_threads)
     opts = {"expand": not tr.finite_differences, "print_time": False, "ipopt": ipopt}
-    if tr.finite_differences:  # no exact Hessian through a black box
-        ipopt["hessian_approximation"] = "limited-memory"
     reporter = None
     if report is not None:
         reporter = IterationReporter(tr.nlp, (tr.lbx, tr.ubx, tr.lbg, tr.ubg), phase, report)
@@ -110,4 +122,5 @@ def solve(tr: Transcription, x0: np.ndarray, options: SolverOptions = SolverOpti
         objective=float(result["f"]),
         wall_time=time.perf_counter() - start,
         function_time=sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_")),
+        hessian_evaluations=int(stats.get("n_call_nlp_hess_l", 0)),
     )

@@ -11,7 +11,8 @@
   tracking tolerance: the node keeps its converged solutions (TrackingCache) and a later
   request on the same mesh starts at step 2; iterations and wall time are then step 2's.
 Parameters (config/pitch_optimizer.yaml): mesh_intervals, max_iterations, max_wall_time,
-tolerance (step 2), tracking_tolerance (step 1), output_root, reference_file (a team's own .mot
+tolerance and hessian_approximation (step 2), tracking_tolerance and
+tracking_hessian_approximation (step 1), output_root, reference_file (a team's own .mot
 or .csv tracking reference; empty: the published-kinematics fastball). Each solve's arrays are also written atomically to
 ``<output_root>/<run_id>/solution.npz``.
 """
@@ -40,6 +41,7 @@ from pitch_optimizer.core.cases import RequestError, resolve
 from pitch_optimizer.core.pipeline import TrackingCache, solve_case
 from pitch_optimizer.core.reference import default_reference, load_reference
 from pitch_optimizer.core.results import save_solution, trajectory_arrays
+from pitch_optimizer.core.solver import HESSIAN_APPROXIMATIONS
 
 TRAJECTORY_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 OVERRIDES = ("target_ball_speed", "w1_ball_speed", "w2_foot_speed", "w3_valgus", "c_shoulder_rotation",
@@ -54,10 +56,15 @@ class PitchOptimizerNode(Node):
         self.declare_parameter("max_wall_time", 1800.0)
         self.declare_parameter("tolerance", 1e-6)
         self.declare_parameter("tracking_tolerance", 1e-2)
+        self.declare_parameter("hessian_approximation", "exact")
+        self.declare_parameter("tracking_hessian_approximation", "limited-memory")
         self.declare_parameter("output_root", "")
         self.declare_parameter("height", 1.905)
         self.declare_parameter("body_mass", 97.5)
         self.declare_parameter("reference_file", "")
+        for name in ("hessian_approximation", "tracking_hessian_approximation"):
+            if self.get_parameter(name).value not in HESSIAN_APPROXIMATIONS:
+                raise ValueError(f"parameter {name} must be one of {HESSIAN_APPROXIMATIONS}")
         self.model = PitcherModel.build(self.get_parameter("height").value, self.get_parameter("body_mass").value)
         self.muscles = MuscleSet.build(self.model)
         path = self.get_parameter("reference_file").value
@@ -102,8 +109,11 @@ class PitchOptimizerNode(Node):
             self.progress_pub.publish(msg)
             return True
 
-        result = solve_case(self.model, self.muscles, spec, self.reference, report, self.get_parameter("tolerance").value,
-                            cache=self.tracking_cache, tracking_tolerance=self.get_parameter("tracking_tolerance").value)
+        result = solve_case(
+            self.model, self.muscles, spec, self.reference, report, self.get_parameter("tolerance").value,
+            cache=self.tracking_cache, tracking_tolerance=self.get_parameter("tracking_tolerance").value,
+            tracking_hessian_approximation=self.get_parameter("tracking_hessian_approximation").value,
+            hessian_approximation=self.get_parameter("hessian_approximation").value)
         arrays = trajectory_arrays(self.model, self.muscles, result)
         request_yaml = yaml.safe_dump({"case_id": spec.case_id, **{k: getattr(request, k) for k in OVERRIDES}})
         root = self.get_parameter("output_root").value or default_output_root()
