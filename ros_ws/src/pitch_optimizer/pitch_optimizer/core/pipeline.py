@@ -12,10 +12,10 @@ on Case 1 (README, Results): from a step 1 solved to 1e-6, step 2 settled in loc
 
 Step 1 also runs IPOPT's limited-memory Hessian by default (``tracking_hessian_approximation``),
 step 2 the exact one (``hessian_approximation``). Measured on Case 1 at 50 intervals (README,
-Speed): with the exact Hessian step 1 took 459 iterations and ended at a tracking objective of
-about 1.2; limited-memory took 135 iterations, a third of the time per iteration and no Hessian
-to build, and tracked the reference closer (0.025). Step 2 with limited-memory crawls (1700
-iterations without converging), so it keeps the exact Hessian.
+"A solve is two steps"): with the exact Hessian step 1 took 459 iterations and ended at a
+tracking objective of about 1.2; limited-memory took 135 iterations at less than half the time
+per iteration, with no Hessian to build, and tracked the reference closer (0.025). Step 2 with
+limited-memory had not converged after 2600 iterations, so it keeps the exact Hessian.
 """
 from __future__ import annotations
 
