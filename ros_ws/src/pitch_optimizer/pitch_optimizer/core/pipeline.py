@@ -7,8 +7,9 @@ result is converged only if both steps are; a failed step's iterate is still ret
 
 Step 1 only makes step 2's initial guess, so it stops at a loose ``tracking_tolerance`` (1e-2
 on the NLP error, the constraint violation and the complementarity), not at step 2's. Measured
-on Case 1 (README, Results): from a step 1 solved to 1e-6, step 2 settled in local optima of
-2.6 to 3.9 times the objective it reaches from the loose one, in as many iterations or more.
+on Case 1 (README, "A solve is two steps"): from a step 1 solved to 1e-6, step 2 settled in
+local optima of 2.6 to 3.9 times the objective it reaches from the loose one, in as many
+iterations or more.
 
 Step 1 also runs IPOPT's limited-memory Hessian by default (``tracking_hessian_approximation``),
 step 2 the exact one (``hessian_approximation``). Measured on Case 1 at 50 intervals (README,
@@ -58,8 +59,9 @@ class CaseResult:
 class TrackingCache:
     """Converged step-1 solutions of one model, by everything step 1 depends on: the mesh, the
     reference motion, the effort weights C_i, the tracking tolerance and Hessian, the iteration
-    limit and the derivative mode. Step 1 does not depend on the target speed or W1-W3, so a node serving many
-    requests solves it once per mesh and reference. Keeps the ``capacity`` most recently used."""
+    limit and the derivative mode. Step 1 does not depend on the target speed or W1-W3, so a
+    node serving many requests solves it once per mesh and reference. Keeps the ``capacity``
+    most recently used."""
 
     def __init__(self, capacity: int = 4):
         self.capacity = capacity
@@ -106,6 +108,7 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     t_ref = np.linspace(0.0, reference.time[-1], 200)
     q_ref, _, _ = reference.at(t_ref)
 
+    # Both steps' options first: a bad Hessian name is refused before any solve.
     loose = SolverOptions(max_iterations=spec.max_iterations, tolerance=tracking_tolerance,
                           constraint_tolerance=tracking_tolerance, complementarity_tolerance=tracking_tolerance,
                           max_wall_time=spec.max_wall_time, hessian_approximation=tracking_hessian_approximation)
