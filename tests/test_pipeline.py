@@ -4,7 +4,7 @@ import pytest
 
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.cases import resolve
-from pitch_optimizer.core.pipeline import TrackingCache, solve_case
+from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 
 LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 120.0}
 
@@ -12,17 +12,19 @@ LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 120.0}
 @pytest.fixture(scope="module")
 def two_cases(pitcher):
     muscles = MuscleSet.build(pitcher)
-    cache = TrackingCache()
-    first = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache)
-    second = solve_case(pitcher, muscles, resolve(2, {}, LIMITS), tolerance=1e-4, cache=cache)
-    tight = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, tracking_tolerance=1e-3)
-    exact = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache,
+    cache, solvers = TrackingCache(), SolverCache(capacity=8)
+    first = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers)
+    second = solve_case(pitcher, muscles, resolve(2, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers)
+    built = len(solvers)
+    tight = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers,
+                       tracking_tolerance=1e-3)
+    exact = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers,
                        tracking_hessian_approximation="exact")
-    return first, second, tight, exact
+    return first, second, tight, exact, (built, len(solvers))
 
 
 def test_a_second_case_on_the_same_mesh_starts_from_the_first_ones_tracking_solution(two_cases):
-    first, second, _, _ = two_cases
+    first, second, _, _, _ = two_cases
     assert first.tracking.converged and not first.tracking_reused
     assert second.tracking_reused and second.tracking is first.tracking
     assert second.iterations == second.predictive.iterations
@@ -30,17 +32,25 @@ def test_a_second_case_on_the_same_mesh_starts_from_the_first_ones_tracking_solu
 
 
 def test_step_1_stops_at_the_tracking_tolerance_not_at_step_2s(two_cases):
-    first, _, tight, _ = two_cases
+    first, _, tight, _, _ = two_cases
     assert not tight.tracking_reused                         # another tracking tolerance: solved again
     assert tight.tracking.converged
     assert tight.tracking.iterations > first.tracking.iterations   # 1e-3 takes longer than the default 1e-2
 
 
 def test_step_1_runs_a_limited_memory_hessian_and_step_2_the_exact_one_by_default(two_cases):
-    first, _, _, exact = two_cases
+    first, _, _, exact, _ = two_cases
     assert first.tracking.hessian_evaluations == 0 and first.predictive.hessian_evaluations > 0
     assert not exact.tracking_reused                         # another step-1 Hessian: solved again
     assert exact.tracking.converged and exact.tracking.hessian_evaluations > 0
+
+
+def test_built_solvers_serve_later_cases_on_the_same_mesh(two_cases):
+    """Case 2 differs from Case 1 only in the NLP's parameters (target speed): it builds nothing.
+    Each other step-1 tolerance or Hessian is another step-1 solver; step 2's is still shared."""
+    *_, (after_two_cases, after_four) = two_cases
+    assert after_two_cases == 2          # one tracking and one predictive solver
+    assert after_four == 4               # two more tracking solvers, the predictive one reused
 
 
 def test_the_cache_keys_on_everything_step_1_depends_on():

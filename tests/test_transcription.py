@@ -6,7 +6,7 @@ from pitch_model.core.actuators import Actuators
 from pitch_model.core.dynamics import forward_kinematics, inverse_dynamics
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.node_model import Weights
-from pitch_optimizer.core.solver import SolverOptions, blas_threads, set_blas_threads, solve
+from pitch_optimizer.core.solver import Solver, SolverOptions, blas_threads, set_blas_threads, solve
 from pitch_optimizer.core.transcription import Goal, Transcription
 
 
@@ -90,6 +90,42 @@ def test_limited_memory_solves_without_evaluating_a_hessian(held_still):
     assert np.abs(tr.unpack(result.x)["q"] - tr.unpack(exact.x)["q"]).max() < 0.05
 
 
-def test_an_unknown_hessian_approximation_is_refused():
+def test_an_unknown_hessian_approximation_or_a_regularization_decrease_outside_0_1_is_refused():
     with pytest.raises(ValueError, match="hessian_approximation"):
         SolverOptions(hessian_approximation="bfgs")
+    for bad in (0.0, 1.0, -0.5):
+        with pytest.raises(ValueError, match="regularization_decrease"):
+            SolverOptions(regularization_decrease=bad)
+
+
+def test_one_built_solver_serves_every_target_speed_and_weight_of_a_predictive_nlp(pitcher):
+    """Target speed, W1-W3 and M_ref are the NLP's parameters: a solver built for one target
+    solves another exactly as a solver built for it does; the mesh or the valgus term is
+    another NLP, which the solver refuses."""
+    muscles = MuscleSet.build(pitcher)
+    weights = Weights(np.full(34, 1e-3), np.full(15, 1e-3))
+
+    def predictive(mesh=5, **goal):
+        return Transcription(pitcher, muscles, weights, Goal(kind="predictive", **goal), mesh)
+
+    slow, fast = predictive(target_ball_speed=30.0), predictive(target_ball_speed=35.0, w1_ball_speed=20.0)
+    assert slow.signature == fast.signature
+    assert list(fast.parameter_values[:2]) == [35.0, 20.0]
+    few = SolverOptions(max_iterations=3, max_wall_time=60)
+    shared = Solver(slow, few).solve(fast, fast.static_guess(0.7))
+    own = Solver(fast, few).solve(fast, fast.static_guess(0.7))
+    assert shared.iterations == own.iterations == 3
+    assert np.array_equal(shared.x, own.x) and shared.objective == own.objective
+    for other in (predictive(mesh=6, target_ball_speed=30.0), predictive(target_ball_speed=30.0, w3_valgus=1.0)):
+        assert other.signature != slow.signature
+        with pytest.raises(ValueError, match="another NLP"):
+            Solver(slow, few).solve(other, other.static_guess(0.7))
+
+
+def test_a_solve_stops_at_its_deadline_marked_not_converged(held_still):
+    tr, _, _, _, _ = held_still
+    import time
+
+    result = Solver(tr, SolverOptions(max_iterations=300)).solve(tr, tr.static_guess(0.7), deadline=time.perf_counter())
+    assert not result.converged and result.status == "Maximum_WallTime_Exceeded"
+    assert result.iterations <= 1

@@ -17,12 +17,22 @@ step 2 the exact one (``hessian_approximation``). Measured on Case 1 at 50 inter
 tracking objective of about 1.2; limited-memory took 135 iterations at less than half the time
 per iteration, with no Hessian to build, and tracked the reference closer (0.025). Step 2 with
 limited-memory had not converged after 2600 iterations, so it keeps the exact Hessian.
+
+Step 2's Hessian is indefinite at nearly every iteration, and IPOPT regularizes it; its next
+iteration first tries the last regularization times ``regularization_decrease`` (IPOPT's
+perturb_dec_fact, 1/3 by default). 0.1 took a third fewer iterations in three of four cases at
+50 intervals and more in the fourth (to a lower optimum); at 10 intervals it failed in Cases 1
+and 2 where 1/3 converged, at 12 the reverse (README, "A solve is two steps"). The default stays
+IPOPT's.
+
+With a :class:`SolverCache`, both steps' built solvers serve later requests on the same mesh:
+another target speed, W1-W3 or M_ref only changes the NLP's parameters. (Building step 2's
+solver in a thread beside step 1 saved about 25 s of a cold solve, but a Ctrl-C during the
+build crashed the process at exit, so the steps build in turn.)
 """
 from __future__ import annotations
 
-import collections
 import dataclasses
-import hashlib
 import time
 
 import numpy as np
@@ -30,10 +40,11 @@ import numpy as np
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 
+from .cache import LruCache
 from .cases import CaseSpec
 from .node_model import Weights
 from .reference import ReferenceMotion, default_reference
-from .solver import HESSIAN_APPROXIMATIONS, SolveResult, SolverOptions, solve
+from .solver import HESSIAN_APPROXIMATIONS, SolveResult, Solver, SolverOptions
 from .transcription import Goal, Transcription
 
 
@@ -56,7 +67,7 @@ class CaseResult:
         return own + (self.predictive.iterations if self.predictive else 0)
 
 
-class TrackingCache:
+class TrackingCache(LruCache):
     """Converged step-1 solutions of one model, by everything step 1 depends on: the mesh, the
     reference motion, the effort weights C_i, the tracking tolerance and Hessian, the iteration
     limit and the derivative mode. Step 1 does not depend on the target speed or W1-W3, so a
@@ -64,26 +75,25 @@ class TrackingCache:
     most recently used."""
 
     def __init__(self, capacity: int = 4):
-        self.capacity = capacity
-        self._entries: collections.OrderedDict = collections.OrderedDict()
+        super().__init__(capacity)
 
-    @staticmethod
-    def key(*parts) -> str:
-        digest = hashlib.sha256()
-        for part in parts:
-            digest.update(np.ascontiguousarray(part, dtype=float).tobytes())
-        return digest.hexdigest()
 
-    def get(self, key: str):
-        if key in self._entries:
-            self._entries.move_to_end(key)
-        return self._entries.get(key)
+class SolverCache(LruCache):
+    """Built solvers (:class:`~pitch_optimizer.core.solver.Solver`) by transcription signature,
+    model and IPOPT options. Each holds its NLP and derivatives: about 1.9 GB for step 2 at 50
+    intervals, hence a small default ``capacity``."""
 
-    def put(self, key: str, value) -> None:
-        self._entries[key] = value
-        self._entries.move_to_end(key)
-        while len(self._entries) > self.capacity:
-            self._entries.popitem(last=False)
+    def __init__(self, capacity: int = 2):
+        super().__init__(capacity)
+
+    def solver(self, tr: Transcription, options: SolverOptions) -> Solver:
+        """The cached solver for ``tr`` and ``options`` (any max_wall_time), built if absent."""
+        key = (tr.signature, id(tr.model), id(tr.muscles), dataclasses.replace(options, max_wall_time=0.0))
+        found = self.get(key)
+        if found is None:
+            found = Solver(tr, options)
+            self.put(key, found)
+        return found
 
 
 def case_weights(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec) -> Weights:
@@ -96,12 +106,16 @@ def case_weights(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec) -> Wei
 def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, reference: ReferenceMotion | None = None,
                report=None, tolerance: float = 1e-6, finite_differences: bool = False,
                cache: TrackingCache | None = None, tracking_tolerance: float = 1e-2,
-               tracking_hessian_approximation: str = "limited-memory", hessian_approximation: str = "exact") -> CaseResult:
+               tracking_hessian_approximation: str = "limited-memory", hessian_approximation: str = "exact",
+               solvers: SolverCache | None = None, regularization_decrease: float | None = None) -> CaseResult:
     """Step 1 (to ``tracking_tolerance``, IPOPT's ``tracking_hessian_approximation``) then step 2
-    (to ``tolerance``, ``hessian_approximation``) within ``spec.max_wall_time`` and
+    (to ``tolerance``, ``hessian_approximation``) within ``spec.max_wall_time`` together and
     ``spec.max_iterations`` each. With a ``cache``, a converged step 1 of the same inputs is
-    reused instead of solved again."""
+    reused instead of solved again; with ``solvers``, built solvers are.
+    ``regularization_decrease``: step 2's IPOPT perturb_dec_fact (None: IPOPT's 1/3)."""
     start = time.perf_counter()
+    deadline = start + spec.max_wall_time
+    solvers = solvers if solvers is not None else SolverCache()
     reference = reference or default_reference(model)
     weights = case_weights(model, muscles, spec)
     c = spec.constants
@@ -111,9 +125,10 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     # Both steps' options first: a bad Hessian name is refused before any solve.
     loose = SolverOptions(max_iterations=spec.max_iterations, tolerance=tracking_tolerance,
                           constraint_tolerance=tracking_tolerance, complementarity_tolerance=tracking_tolerance,
-                          max_wall_time=spec.max_wall_time, hessian_approximation=tracking_hessian_approximation)
+                          hessian_approximation=tracking_hessian_approximation)
     tight = SolverOptions(max_iterations=spec.max_iterations, tolerance=tolerance, constraint_tolerance=tolerance,
-                          warm_start=True, hessian_approximation=hessian_approximation)
+                          warm_start=True, hessian_approximation=hessian_approximation,
+                          regularization_decrease=regularization_decrease)
     key = TrackingCache.key(spec.mesh_intervals, t_ref, q_ref, weights.actuators, weights.muscles, tracking_tolerance,
                             finite_differences, spec.max_iterations,
                             HESSIAN_APPROXIMATIONS.index(tracking_hessian_approximation))
@@ -123,18 +138,16 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
                                  spec.mesh_intervals, finite_differences)
         mesh_time = np.linspace(0.0, reference.time[-1], spec.mesh_intervals + 1)
         guess = tracking.motion_guess(float(reference.time[-1]), *reference.at(mesh_time))
-        step1 = solve(tracking, guess, loose, report, "tracking")
-        if not step1.converged:
-            return CaseResult(spec, step1, None, tracking.unpack(step1.x), tracking, False,
-                              f"tracking: {step1.status}", time.perf_counter() - start)
+        step1 = solvers.solver(tracking, loose).solve(tracking, guess, report, "tracking", deadline)
         first = tracking.unpack(step1.x)
+        if not step1.converged:
+            return CaseResult(spec, step1, None, first, tracking, False, f"tracking: {step1.status}",
+                              time.perf_counter() - start)
         if cache is not None:
             cache.put(key, (step1, first))
     else:
         step1, first = cached
-    valgus_reference = 1.0
-    if spec.w3_valgus:
-        valgus_reference = max(float(np.max(first["valgus"])), 1.0)   # M_ref: peak valgus of step 1
+    valgus_reference = max(float(np.max(first["valgus"])), 1.0) if spec.w3_valgus else 1.0   # M_ref: step 1's peak
     goal = Goal(
         kind="predictive", target_ball_speed=spec.target_ball_speed, w1_ball_speed=spec.w1_ball_speed,
         w2_foot_speed=spec.w2_foot_speed, w3_valgus=spec.w3_valgus, valgus_reference=valgus_reference,
@@ -145,7 +158,7 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
         release_lead_foot_load=model.pitcher.contact["ground_contact_threshold_bw"] * model.body_weight,
     )
     predictive = Transcription(model, muscles, weights, goal, spec.mesh_intervals, finite_differences)
-    remaining = spec.max_wall_time - (time.perf_counter() - start)
-    step2 = solve(predictive, step1.x, dataclasses.replace(tight, max_wall_time=max(remaining, 1e-3)), report, "predictive")
+    step2 = solvers.solver(predictive, tight).solve(predictive, step1.x, report, "predictive", deadline)
     return CaseResult(spec, step1, step2, predictive.unpack(step2.x), predictive, step2.converged,
                       step2.status, time.perf_counter() - start, cached is not None)
+

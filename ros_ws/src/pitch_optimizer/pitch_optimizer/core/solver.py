@@ -21,6 +21,7 @@ import ctypes
 import dataclasses
 import functools
 import pathlib
+import threading
 import time
 
 import casadi as ca
@@ -44,11 +45,14 @@ class SolverOptions:
     print_level: int = 0
     blas_threads: int = 1             # threads of CasADi's OpenBLAS (MUMPS's dense kernels); 0: leave as is
     hessian_approximation: str = "exact"   # or "limited-memory" (IPOPT's L-BFGS)
+    regularization_decrease: float | None = None   # IPOPT's perturb_dec_fact; None: IPOPT's (1/3)
 
     def __post_init__(self):
         if self.hessian_approximation not in HESSIAN_APPROXIMATIONS:
             raise ValueError(f"hessian_approximation must be one of {HESSIAN_APPROXIMATIONS}, "
                              f"not {self.hessian_approximation!r}")
+        if self.regularization_decrease is not None and not 0.0 < self.regularization_decrease < 1.0:
+            raise ValueError(f"regularization_decrease must be in (0, 1), not {self.regularization_decrease}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -86,41 +90,69 @@ def blas_threads() -> int | None:
     return None if library is None else int(library.openblas_get_num_threads())
 
 
+class Solver:
+    """IPOPT built once for a transcription's NLP, then solved from any transcription of the same
+    signature (another target speed, W1-W3 or M_ref: the NLP's parameters). Building is most of
+    a solve's set-up: CasADi expands the NLP and generates its derivatives (34 s for step 2 at
+    50 intervals). ``options.max_wall_time`` is enforced per solve, by the iteration callback,
+    so a built solver serves any budget. One solve at a time."""
+
+    def __init__(self, tr: Transcription, options: SolverOptions = SolverOptions()):
+        self.signature, self.model, self.muscles, self.options = tr.signature, tr.model, tr.muscles, options
+        ipopt = {
+            "max_iter": options.max_iterations,
+            "tol": options.tolerance,
+            "constr_viol_tol": options.constraint_tolerance,
+            "linear_solver": "mumps",
+            "print_level": options.print_level,
+            "hessian_approximation": "limited-memory" if tr.finite_differences else options.hessian_approximation,
+        }
+        if options.complementarity_tolerance is not None:
+            ipopt["compl_inf_tol"] = options.complementarity_tolerance
+        if options.regularization_decrease is not None:
+            ipopt["perturb_dec_fact"] = options.regularization_decrease
+        if options.warm_start:
+            ipopt.update({"bound_push": 1e-8, "bound_frac": 1e-8, "mu_init": 1e-4})
+        monitor = IterationReporter(tr.nlp)
+        self.nlpsol = ca.nlpsol("pitch", "ipopt", tr.nlp, {"expand": not tr.finite_differences, "print_time": False,
+                                                           "ipopt": ipopt, "iteration_callback": monitor})
+        self.monitor = monitor   # after nlpsol: it must outlive the nlpsol, which calls it (see __del__)
+        self._lock = threading.Lock()
+
+    def __del__(self):
+        # CasADi holds no Python reference to the callback: release the nlpsol first, even when
+        # the interpreter tears objects down in any order at exit.
+        self.nlpsol = None
+
+    def solve(self, tr: Transcription, x0: np.ndarray, report=None, phase: str = "", deadline: float | None = None) -> SolveResult:
+        """Solve ``tr`` from ``x0``; ``converged`` is True only for IPOPT's Solve_Succeeded.
+        ``report``, if given, receives a :class:`~pitch_optimizer.core.progress.Progress` after
+        every iteration (returning False stops the solve). The solve stops at ``deadline``
+        (time.perf_counter(), s; default: now plus ``options.max_wall_time``) with the status
+        Maximum_WallTime_Exceeded."""
+        if tr.signature != self.signature or tr.model is not self.model or tr.muscles is not self.muscles:
+            raise ValueError("this solver was built for another NLP (mesh, model, weights or goal structure)")
+        if self.options.blas_threads:
+            set_blas_threads(self.options.blas_threads)
+        with self._lock:
+            start = time.perf_counter()
+            self.monitor.begin((tr.lbx, tr.ubx, tr.lbg, tr.ubg), tr.parameter_values, phase, report,
+                               start + self.options.max_wall_time if deadline is None else deadline)
+            result = self.nlpsol(x0=x0, p=tr.parameter_values, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg)
+            stats = self.nlpsol.stats()
+            status = "Maximum_WallTime_Exceeded" if self.monitor.timed_out else stats["return_status"]
+            return SolveResult(
+                x=np.array(result["x"]).ravel(),
+                converged=status == "Solve_Succeeded",
+                status=status,
+                iterations=int(stats["iter_count"]),
+                objective=float(result["f"]),
+                wall_time=time.perf_counter() - start,
+                function_time=sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_")),
+                hessian_evaluations=int(stats.get("n_call_nlp_hess_l", 0)),
+            )
+
+
 def solve(tr: Transcription, x0: np.ndarray, options: SolverOptions = SolverOptions(), report=None, phase: str = "") -> SolveResult:
-    """Solve from ``x0``; ``converged`` is True only for IPOPT's Solve_Succeeded. ``report``,
-    if given, receives a :class:`~pitch_optimizer.core.progress.Progress` after every iteration
-    (returning False stops the solve)."""
-    ipopt = {
-        "max_iter": options.max_iterations,
-        "tol": options.tolerance,
-        "constr_viol_tol": options.constraint_tolerance,
-        "max_wall_time": options.max_wall_time,
-        "linear_solver": "mumps",
-        "print_level": options.print_level,
-        "hessian_approximation": "limited-memory" if tr.finite_differences else options.hessian_approximation,
-    }
-    if options.complementarity_tolerance is not None:
-        ipopt["compl_inf_tol"] = options.complementarity_tolerance
-    if options.warm_start:
-        ipopt.update({"bound_push": 1e-8, "bound_frac": 1e-8, "mu_init": 1e-4})
-    if options.blas_threads:
-        set_blas_threads(options.blas_threads)
-    opts = {"expand": not tr.finite_differences, "print_time": False, "ipopt": ipopt}
-    reporter = None
-    if report is not None:
-        reporter = IterationReporter(tr.nlp, (tr.lbx, tr.ubx, tr.lbg, tr.ubg), phase, report)
-        opts["iteration_callback"] = reporter
-    solver = ca.nlpsol("pitch", "ipopt", tr.nlp, opts)
-    start = time.perf_counter()
-    result = solver(x0=x0, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg)
-    stats = solver.stats()
-    return SolveResult(
-        x=np.array(result["x"]).ravel(),
-        converged=stats["return_status"] == "Solve_Succeeded",
-        status=stats["return_status"],
-        iterations=int(stats["iter_count"]),
-        objective=float(result["f"]),
-        wall_time=time.perf_counter() - start,
-        function_time=sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_")),
-        hessian_evaluations=int(stats.get("n_call_nlp_hess_l", 0)),
-    )
+    """Build a :class:`Solver` for ``tr`` and solve it once (see :meth:`Solver.solve`)."""
+    return Solver(tr, options).solve(tr, x0, report, phase)

@@ -25,11 +25,14 @@ import numpy as np
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 
+from .cache import digest
 from .node_model import Weights, node_function
 
 # Variable blocks: name -> (rows, scale). Physical value = scale * NLP variable.
 BLOCKS = (("q", 34, 1.0), ("v", 34, 10.0), ("a", 34, 100.0), ("u", 34, 1.0), ("e", 15, 1.0), ("act", 15, 1.0),
           ("lam", 3, 1000.0), ("gamma", 3, 0.01))
+# Parameters of the predictive NLP (its vector p): a built solver serves every value of them.
+PARAMETERS = ("target_ball_speed", "w1_ball_speed", "w2_foot_speed", "w3_valgus", "valgus_reference")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,7 +58,12 @@ class Goal:
 
 
 class Transcription:
-    """The NLP of one goal on a mesh of ``n_intervals``; pack/unpack between arrays and x."""
+    """The NLP of one goal on a mesh of ``n_intervals``; pack/unpack between arrays and x.
+
+    A predictive goal's target speed, W1-W3 and M_ref are the NLP's parameters ``p``
+    (``parameter_values``), not constants: transcriptions with the same ``signature`` (mesh,
+    model, effort weights, everything else of the goal, and whether it has the valgus term)
+    share one NLP, hence one built solver."""
 
     def __init__(self, model: PitcherModel, muscles: MuscleSet, weights: Weights, goal: Goal, n_intervals: int,
                  finite_differences: bool = False):
@@ -74,6 +82,10 @@ class Transcription:
             self.slices[name] = (offset, rows)
             mats[name] = scale * ca.reshape(self.x[offset:offset + rows * M], rows, M)
             offset += rows * M
+        predictive = goal.kind == "predictive"
+        self.p = ca.MX.sym("p", len(PARAMETERS) if predictive else 0)
+        self.parameter_values = np.array([getattr(goal, n) for n in PARAMETERS] if predictive else [], float)
+        self.signature = self._signature(weights)
         tf = self.x[0]
         h = tf / n_intervals
         out = self.node.map(M)(mats["q"], mats["v"], mats["a"], mats["u"], mats["e"], mats["act"], mats["lam"])
@@ -102,30 +114,41 @@ class Transcription:
             defect = X[:, 1:] - X[:, :-1] - 0.5 * h * (rate_of[:, 1:] + rate_of[:, :-1])
             add((defect - correction if name == "q" else defect) / scale)
         cost = trapz(effort)
-        if goal.kind == "predictive":
+        if predictive:
             ball_speed = ca.sqrt(ca.sumsqr(ball_vel[:, -1]) + 1e-12)
             foot_speed = ca.sqrt(ca.sumsqr(foot_vel[:, -1]) + 1e-12)
-            target = goal.target_ball_speed
+            target, w1, w2, w3, valgus_reference = ca.vertsplit(self.p)
             add(ball_speed - target, -goal.ball_speed_tolerance, goal.ball_speed_tolerance)
             add(ball_vel[0, -1] - np.cos(goal.release_cone) * ball_speed, 0.0, np.inf)   # toward home plate
             add(ca.sum2(contact[2, :]), goal.release_lead_foot_load, np.inf)             # lead foot planted
             add(foot_vel[:, -1], -goal.foot_speed_tolerance, goal.foot_speed_tolerance)
-            cost += goal.w1_ball_speed * ((ball_speed - target) / target) ** 2
-            cost += goal.w2_foot_speed * (foot_speed / goal.foot_speed_reference) ** 2
+            cost += w1 * ((ball_speed - target) / target) ** 2
+            cost += w2 * (foot_speed / goal.foot_speed_reference) ** 2
             if goal.w3_valgus:
                 s = goal.valgus_smoothing
                 positive = 0.5 * (valgus + ca.sqrt(valgus ** 2 + s ** 2))
-                cost += goal.w3_valgus / tf * trapz((positive / goal.valgus_reference) ** 2)
+                cost += w3 / tf * trapz((positive / valgus_reference) ** 2)
             tf_bounds = goal.duration_bounds
         else:
             ref_q = self._reference_on_mesh(goal)
             err = mats["q"] - ca.DM(ref_q.T)
             cost += trapz(ca.sum1(err ** 2)) / tf
             tf_bounds = (float(goal.reference_time[-1]),) * 2
-        self.nlp = {"x": self.x, "f": cost, "g": ca.vertcat(*g)}
+        self.nlp = {"x": self.x, "p": self.p, "f": cost, "g": ca.vertcat(*g)}
         self.lbg, self.ubg = np.concatenate(lbg), np.concatenate(ubg)
         self.lbx, self.ubx = self._bounds(tf_bounds)
-        self.outputs = ca.Function("outputs", [self.x], [tf, *[mats[n] for n, _, _ in BLOCKS], *out, cost])
+        self.outputs = ca.Function("outputs", [self.x, self.p], [tf, *[mats[n] for n, _, _ in BLOCKS], *out, cost])
+
+    def _signature(self, weights: Weights) -> str:
+        """Digest of everything the NLP's expressions hold as constants (not its parameters,
+        not its bounds): a built solver of one transcription serves another of equal signature."""
+        goal = self.goal
+        parts = [self.N, self.finite_differences, weights.actuators, weights.muscles, goal.kind == "predictive"]
+        if goal.kind == "predictive":
+            parts += [goal.w3_valgus > 0, goal.valgus_smoothing, goal.foot_speed_reference, goal.release_cone]
+        else:
+            parts += [goal.reference_time, goal.reference_q]
+        return digest(*parts)
 
     def _reference_on_mesh(self, goal: Goal) -> np.ndarray:
         t = np.linspace(0.0, goal.reference_time[-1], self.M)
@@ -186,7 +209,7 @@ class Transcription:
 
     def unpack(self, x: np.ndarray) -> dict:
         """Physical arrays of an NLP vector: tf, blocks as [M, rows], node outputs, cost."""
-        out = self.outputs(x)
+        out = self.outputs(x, self.parameter_values)
         names = ["tf", *[n for n, _, _ in BLOCKS], *self.node.name_out(), "objective"]
         result = {}
         for name, value in zip(names, out):

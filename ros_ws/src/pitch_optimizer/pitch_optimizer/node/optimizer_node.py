@@ -9,7 +9,9 @@
 - ``/pitch/solve_progress`` (SolveProgress): one message per IPOPT iteration.
 - Step 1 (tracking) depends only on the mesh, the reference, the effort weights and the
   tracking tolerance: the node keeps its converged solutions (TrackingCache) and a later
-  request on the same mesh starts at step 2; iterations and wall time are then step 2's.
+  request on the same mesh starts at step 2; iterations and wall time are then step 2's. It
+  also keeps the built solvers (SolverCache): another target speed or weights on the same mesh
+  skip building the NLP and its derivatives.
 Parameters (config/pitch_optimizer.yaml): mesh_intervals, max_iterations, max_wall_time,
 tolerance and hessian_approximation (step 2), tracking_tolerance and
 tracking_hessian_approximation (step 1), output_root, reference_file (a team's own .mot
@@ -38,7 +40,7 @@ from pitch_model.core.share import default_output_root
 from pitch_model.node.model_node import as_float64
 from pitch_model.node.spin import spin
 from pitch_optimizer.core.cases import RequestError, resolve
-from pitch_optimizer.core.pipeline import TrackingCache, solve_case
+from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.reference import default_reference, load_reference
 from pitch_optimizer.core.results import save_solution, trajectory_arrays
 from pitch_optimizer.core.solver import HESSIAN_APPROXIMATIONS
@@ -71,6 +73,7 @@ class PitchOptimizerNode(Node):
         self.reference = load_reference(path, self.model) if path else default_reference(self.model)
         self._busy = threading.Lock()
         self.tracking_cache = TrackingCache()   # step 1 is the same for every case on one mesh
+        self.solvers = SolverCache()            # and so are the NLPs, up to their parameters
         self.trajectory_pub = self.create_publisher(PitchTrajectory, "/pitch/trajectory", TRAJECTORY_QOS)
         self.progress_pub = self.create_publisher(SolveProgress, "/pitch/solve_progress", 10)
         self.create_service(SolveCase, "/solve_case", self.on_solve_case, callback_group=ReentrantCallbackGroup())
@@ -113,7 +116,7 @@ class PitchOptimizerNode(Node):
             self.model, self.muscles, spec, self.reference, report, self.get_parameter("tolerance").value,
             cache=self.tracking_cache, tracking_tolerance=self.get_parameter("tracking_tolerance").value,
             tracking_hessian_approximation=self.get_parameter("tracking_hessian_approximation").value,
-            hessian_approximation=self.get_parameter("hessian_approximation").value)
+            hessian_approximation=self.get_parameter("hessian_approximation").value, solvers=self.solvers)
         arrays = trajectory_arrays(self.model, self.muscles, result)
         request_yaml = yaml.safe_dump({"case_id": spec.case_id, **{k: getattr(request, k) for k in OVERRIDES}})
         root = self.get_parameter("output_root").value or default_output_root()
