@@ -61,9 +61,9 @@ class Transcription:
     """The NLP of one goal on a mesh of ``n_intervals``; pack/unpack between arrays and x.
 
     A predictive goal's target speed, W1-W3 and M_ref are the NLP's parameters ``p``
-    (``parameter_values``), not constants: transcriptions with the same ``signature`` (mesh,
-    model, effort weights, everything else of the goal, and whether it has the valgus term)
-    share one NLP, hence one built solver."""
+    (``parameter_values``), not constants: transcriptions of one model with the same
+    ``signature`` (mesh, effort weights, everything else of the goal, and whether it has the
+    valgus term) share one NLP, hence one built solver."""
 
     def __init__(self, model: PitcherModel, muscles: MuscleSet, weights: Weights, goal: Goal, n_intervals: int,
                  finite_differences: bool = False):
