@@ -20,7 +20,10 @@ def two_cases(pitcher):
                        tracking_tolerance=1e-3)
     exact = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers,
                        tracking_hessian_approximation="exact")
-    return first, second, tight, exact, (built, len(solvers))
+    after_four = len(solvers)
+    solve_case(pitcher, muscles, resolve(2, {"max_wall_time": 100.0}, LIMITS), tolerance=1e-4, cache=cache,
+               solvers=solvers)
+    return first, second, tight, exact, (built, after_four, len(solvers))
 
 
 def test_a_second_case_on_the_same_mesh_starts_from_the_first_ones_tracking_solution(two_cases):
@@ -47,10 +50,12 @@ def test_step_1_runs_a_limited_memory_hessian_and_step_2_the_exact_one_by_defaul
 
 def test_built_solvers_serve_later_cases_on_the_same_mesh(two_cases):
     """Case 2 differs from Case 1 only in the NLP's parameters (target speed): it builds nothing.
-    Each other step-1 tolerance or Hessian is another step-1 solver; step 2's is still shared."""
-    *_, (after_two_cases, after_four) = two_cases
+    Each other step-1 tolerance or Hessian is another step-1 solver; step 2's is still shared,
+    whatever the request's wall-time budget."""
+    *_, (after_two_cases, after_four, after_other_budget) = two_cases
     assert after_two_cases == 2          # one tracking and one predictive solver
     assert after_four == 4               # two more tracking solvers, the predictive one reused
+    assert after_other_budget == 4       # another max_wall_time: nothing built
 
 
 def test_the_cache_keys_on_everything_step_1_depends_on():
