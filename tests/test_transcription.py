@@ -1,4 +1,6 @@
 """The collocation problem, solved small, and its solution checked independently with Pinocchio."""
+import os
+
 import numpy as np
 import pytest
 
@@ -77,6 +79,10 @@ def test_solve_runs_casadis_openblas_on_the_threads_its_options_ask(held_still):
     assert blas_threads() == 1                              # the default: MUMPS on one thread
     solve(tr, result.x, SolverOptions(max_iterations=1, max_wall_time=60, blas_threads=0))
     assert blas_threads() == 1                              # 0 leaves it as it is
+    # ... on the copy IPOPT and MUMPS run on: the process maps one (the wheel ships it under
+    # several file names, and opening another by path would load a second, unused copy)
+    mapped = {line.split()[-1] for line in open("/proc/self/maps") if "libcasadi-tp-openblas" in line}
+    assert len({os.stat(path).st_ino for path in mapped}) == 1, mapped
 
 
 def test_limited_memory_solves_without_evaluating_a_hessian(held_still):

@@ -20,6 +20,7 @@ from __future__ import annotations
 import ctypes
 import dataclasses
 import functools
+import os
 import pathlib
 import threading
 import time
@@ -68,11 +69,28 @@ class SolveResult:
     hessian_evaluations: int = 0      # calls of the exact Hessian (0 with limited-memory)
 
 
+def _loaded_openblas():
+    """CasADi's OpenBLAS if it is loaded, taken by the name it was loaded by (no second copy)."""
+    for path in sorted(pathlib.Path(ca.__file__).parent.glob("libcasadi-tp-openblas*")):
+        try:
+            return ctypes.CDLL(path.name, mode=os.RTLD_NOLOAD | os.RTLD_LAZY)
+        except OSError:     # not a name it was loaded by
+            continue
+    return None
+
+
 @functools.cache
 def _casadi_openblas():
-    """CasADi's bundled OpenBLAS (loaded with casadi), or None where CasADi links another BLAS."""
-    found = sorted(pathlib.Path(ca.__file__).parent.glob("libcasadi-tp-openblas*"))
-    return ctypes.CDLL(str(found[0])) if found else None
+    """The OpenBLAS that CasADi's IPOPT and MUMPS run on, or None where CasADi links another BLAS.
+
+    The wheel ships it under several file names (not links). Opening one by its path loads a
+    second copy once IPOPT has loaded the first, and MUMPS never reads that copy's thread count.
+    So it is taken from the loaded libraries, after loading the IPOPT plugin if need be."""
+    found = _loaded_openblas()
+    if found is None:
+        ca.load_nlpsol("ipopt")
+        found = _loaded_openblas()
+    return found
 
 
 def set_blas_threads(threads: int) -> bool:
