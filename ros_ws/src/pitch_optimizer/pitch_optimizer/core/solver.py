@@ -10,9 +10,9 @@ MUMPS is the linear solver (HSL is not available here). The options are paramete
 :func:`solve`, not literals.
 
 MUMPS runs on the OpenBLAS that CasADi bundles, which starts a thread per core by default. On
-these 2-core machines a second thread saves 7 % of IPOPT's wall time at 50 intervals and costs
-73 % more CPU, which a second solve or the ROS nodes need (``tests/benchmarks/blas_threads.py``),
-and the thread count changes the rounding, hence the solution: :func:`solve` sets
+these 2-core machines a second thread saves 12 % of IPOPT's wall time at 50 intervals and costs
+64 % more CPU, which a second solve or the ROS nodes need (``tests/benchmarks/blas_threads.py``),
+and the thread count changes the rounding, hence the solution: :meth:`Solver.solve` sets
 ``SolverOptions.blas_threads`` (1) first, so a case gives the same pitch on any machine.
 """
 from __future__ import annotations
