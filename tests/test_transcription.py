@@ -1,5 +1,6 @@
 """The collocation problem, solved small, and its solution checked independently with Pinocchio."""
 import os
+import time
 
 import numpy as np
 import pytest
@@ -118,20 +119,19 @@ def test_one_built_solver_serves_every_target_speed_and_weight_of_a_predictive_n
     assert slow.signature == fast.signature
     assert list(fast.parameter_values[:2]) == [35.0, 20.0]
     few = SolverOptions(max_iterations=3, max_wall_time=60)
-    shared = Solver(slow, few).solve(fast, fast.static_guess(0.7))
+    built_for_slow = Solver(slow, few)
+    shared = built_for_slow.solve(fast, fast.static_guess(0.7))
     own = Solver(fast, few).solve(fast, fast.static_guess(0.7))
     assert shared.iterations == own.iterations == 3
     assert np.array_equal(shared.x, own.x) and shared.objective == own.objective
     for other in (predictive(mesh=6, target_ball_speed=30.0), predictive(target_ball_speed=30.0, w3_valgus=1.0)):
         assert other.signature != slow.signature
         with pytest.raises(ValueError, match="another NLP"):
-            Solver(slow, few).solve(other, other.static_guess(0.7))
+            built_for_slow.solve(other, other.static_guess(0.7))
 
 
 def test_a_solve_stops_at_its_deadline_marked_not_converged(held_still):
     tr, _, _, _, _ = held_still
-    import time
-
     result = Solver(tr, SolverOptions(max_iterations=300)).solve(tr, tr.static_guess(0.7), deadline=time.perf_counter())
     assert not result.converged and result.status == "Maximum_WallTime_Exceeded"
     assert result.iterations <= 1
