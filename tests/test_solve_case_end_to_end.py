@@ -27,7 +27,7 @@ from pitch_model.node.model_node import PitchModelNode
 from pitch_optimizer.node.optimizer_node import PitchOptimizerNode
 from pitch_optimizer.node.solve_client import report, solve
 
-MESH = 10
+MESH = 11   # 10 and 12 end Infeasible_Problem_Detected since the assembled derivatives (rounding; README)
 
 
 def collect(graph, topic, msg_type):

@@ -8,9 +8,8 @@ import pytest
 from pitch_model.core.actuators import Actuators
 from pitch_model.core.dynamics import forward_kinematics, inverse_dynamics
 from pitch_model.core.muscles import MuscleSet
-from pitch_optimizer.core.node_model import Weights
 from pitch_optimizer.core.solver import Solver, SolverOptions, blas_threads, set_blas_threads, solve
-from pitch_optimizer.core.transcription import Goal, Transcription
+from pitch_optimizer.core.transcription import Goal, Transcription, Weights
 
 
 @pytest.fixture(scope="module")

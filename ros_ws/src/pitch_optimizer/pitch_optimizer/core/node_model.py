@@ -7,8 +7,11 @@ One SX function evaluates, for a state, its controls and the implicit-dynamics v
   divided by each coordinate's peak torque (order one);
 - the activation rates (De Groote et al. 2016), the rear-foot point's position error,
   velocity and acceleration (the holonomic constraint and its two derivatives);
-- the ball's and the lead foot's world velocities (release conditions), the effort integrand
-  sum_i C_i u_i^2 (actuators and muscle excitations), and the valgus load at the elbow.
+- the ball's and the lead foot's world velocities (release conditions) and the valgus load at
+  the elbow.
+
+The effort integrand (the controls' weighted squares) is the transcription's: the node function
+does not depend on the weights C_i, so one compiled node serves every request (core.compiled).
 
 Muscles use rigid tendons here (the cheaper of the two forms core.muscle_model offers). Lead-foot
 forces come from the two smooth contact spheres; the rear foot is pinned by the constraint
@@ -16,10 +19,7 @@ force ``lam`` (world frame, N) applied at the ``rear_foot`` point.
 """
 from __future__ import annotations
 
-import dataclasses
-
 import casadi as ca
-import numpy as np
 
 from pitch_model.core import muscle_model as mm
 from pitch_model.core.actuators import Actuators
@@ -32,17 +32,9 @@ from pitch_model.core.symbolic_dynamics import frame_motion_expressions, rnea_ex
 LEAD_SPHERES = (("lead_heel", "lead_heel_radius"), ("lead_toe", "lead_toe_radius"))
 
 
-@dataclasses.dataclass(frozen=True)
-class Weights:
-    """Effort weights C_i per actuator (34) and per muscle excitation (15)."""
-
-    actuators: np.ndarray
-    muscles: np.ndarray
-
-
-def node_function(model: PitcherModel, muscles: MuscleSet, weights: Weights, finite_differences: bool = False) -> ca.Function:
+def node_function(model: PitcherModel, muscles: MuscleSet, finite_differences: bool = False) -> ca.Function:
     """``(q, v, a, u, e, act, lam) -> (dyn, act_rate, rear_pos, rear_vel, ball_vel, foot_vel,
-    effort, valgus, contact, tendon, rear_jac_t, rear_acc)`` at one mesh point (see the module
+    valgus, contact, tendon, rear_jac_t, rear_acc)`` at one mesh point (see the module
     docstring; rear_jac_t is the transposed Jacobian of the rear-foot point, 34 x 3, and rear_acc
     its acceleration)."""
     nq, nm = model.nq, len(muscles.names)
@@ -73,17 +65,41 @@ def node_function(model: PitcherModel, muscles: MuscleSet, weights: Weights, fin
                         for k, p in enumerate(muscles.parameters)])
     rear_p, rear_v, _ = motion["rear_foot"]
     rear_a = ca.jacobian(rear_v, q) @ v + ca.jacobian(rear_v, v) @ acc   # d/dt (J v)
-    effort = ca.dot(ca.DM(weights.actuators), u ** 2) + ca.dot(ca.DM(weights.muscles), e ** 2)
     elbow = elbow_loads_function(model, muscles, [name for name, _ in LEAD_SPHERES] + ["rear_foot"])
     _, _, valgus = elbow(q, v, acc, tendon, ca.horzcat(*lead_forces, lam))
     return ca.Function(
         "pitcher_node",
         [q, v, acc, u, e, act, lam],
         [dyn, rate, rear_p - ca.DM(model.rear_foot_anchor), rear_v, motion["ball"][1], motion["foot_l"][1],
-         effort, valgus, ca.horzcat(*lead_forces), tendon, ca.jacobian(rear_p, q).T, rear_a],
+         valgus, ca.horzcat(*lead_forces), tendon, ca.jacobian(rear_p, q).T, rear_a],
         ["q", "v", "a", "u", "e", "act", "lam"],
-        ["dyn", "act_rate", "rear_pos", "rear_vel", "ball_vel", "foot_vel", "effort", "valgus", "contact", "tendon",
+        ["dyn", "act_rate", "rear_pos", "rear_vel", "ball_vel", "foot_vel", "valgus", "contact", "tendon",
          "rear_jac_t", "rear_acc"],
         {"enable_fd": True, "enable_forward": False, "enable_reverse": False,
          "fd_method": "central"} if finite_differences else {},
     )
+
+
+# The node outputs the NLP uses (all but the tendon forces, which only the results report).
+USED_OUTPUTS = ("dyn", "act_rate", "rear_pos", "rear_vel", "ball_vel", "foot_vel", "valgus", "contact", "rear_jac_t",
+                "rear_acc")
+
+
+def stacked_outputs(node: ca.Function, names=USED_OUTPUTS) -> ca.Function:
+    """``node`` with the outputs ``names`` stacked into one column (each output's column-major
+    entries, in turn): the node's outputs as one vector y(z), for the NLP's structured derivatives."""
+    symbols = node.sx_in() if node.is_a("SXFunction") else node.mx_in()
+    values = node.call(dict(zip(node.name_in(), symbols)))
+    return ca.Function(f"{node.name()}_stacked", symbols, [ca.vertcat(*[ca.vec(values[n]) for n in names])],
+                       node.name_in(), ["y"])
+
+
+def unstack(node: ca.Function, names, Y):
+    """The outputs ``names`` of M nodes from their stacked columns ``Y`` (rows x M), each shaped as
+    ``node.map(M)`` returns it (rows x cols*M: the nodes' matrices side by side)."""
+    parts, row = [], 0
+    for name in names:
+        rows, cols = node.size_out(name)
+        parts.append(ca.reshape(Y[row:row + rows * cols, :], rows, cols * Y.shape[1]))
+        row += rows * cols
+    return parts

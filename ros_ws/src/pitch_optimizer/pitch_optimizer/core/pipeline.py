@@ -26,9 +26,8 @@ and 2 where 1/3 converged, at 12 the reverse (README, "A solve is two steps"). T
 IPOPT's.
 
 With a :class:`SolverCache`, both steps' built solvers serve later requests on the same mesh:
-another target speed, W1-W3 or M_ref only changes the NLP's parameters. (Building step 2's
-solver in a thread beside step 1 saved about 25 s of a cold solve, but a Ctrl-C during the
-build crashed the process at exit, so the steps build in turn.)
+another target speed, W1-W3 or M_ref only changes the NLP's parameters. Building one takes
+seconds (core.derivatives), after the mesh point's derivatives are compiled once per model.
 """
 from __future__ import annotations
 
@@ -42,10 +41,9 @@ from pitch_model.core.muscles import MuscleSet
 
 from .cache import LruCache
 from .cases import CaseSpec
-from .node_model import Weights
 from .reference import ReferenceMotion, default_reference
 from .solver import HESSIAN_APPROXIMATIONS, SolveResult, Solver, SolverOptions
-from .transcription import Goal, Transcription
+from .transcription import Goal, Transcription, Weights
 
 
 @dataclasses.dataclass(frozen=True)
@@ -80,10 +78,10 @@ class TrackingCache(LruCache):
 
 class SolverCache(LruCache):
     """Built solvers (:class:`~pitch_optimizer.core.solver.Solver`) by transcription signature,
-    model and IPOPT options. Each holds its NLP and derivatives: about 1.9 GB for step 2 at 50
-    intervals, hence a small default ``capacity``."""
+    model and IPOPT options. Each holds its NLP and derivatives: about 50 MB for step 2 at 50
+    intervals (1.9 GB when CasADi expanded the whole NLP)."""
 
-    def __init__(self, capacity: int = 2):
+    def __init__(self, capacity: int = 8):
         super().__init__(capacity)
 
     def solver(self, tr: Transcription, options: SolverOptions) -> Solver:

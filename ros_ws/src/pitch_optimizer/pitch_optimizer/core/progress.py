@@ -31,12 +31,11 @@ class IterationReporter(ca.Callback):
     """An ``iteration_callback`` for nlpsol, built once with the NLP; :meth:`begin` arms it
     for each solve with ``report(Progress) -> bool | None`` (or None) and a deadline."""
 
-    def __init__(self, nlp: dict):
+    def __init__(self, lagrangian_gradient: ca.Function):
+        """``lagrangian_gradient``: (x, p, lam_g) -> the gradient of f + lam_g^T g in x."""
         ca.Callback.__init__(self)
-        x, p, g = nlp["x"], nlp["p"], nlp["g"]
-        self.nx, self.np, self.ng = x.shape[0], p.shape[0], g.shape[0]
-        lam = ca.MX.sym("lam_g", self.ng)
-        self._gradient = ca.Function("lagrangian_gradient", [x, p, lam], [ca.gradient(nlp["f"] + ca.dot(lam, g), x)])
+        self.nx, self.np, self.ng = (lagrangian_gradient.size1_in(i) for i in range(3))
+        self._gradient = lagrangian_gradient
         self.begin((None,) * 4, None, "", None, float("inf"))
         self.construct("iteration_reporter", {})
 

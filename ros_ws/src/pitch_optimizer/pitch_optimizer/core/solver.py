@@ -1,9 +1,10 @@
 """IPOPT on a :class:`~pitch_optimizer.core.transcription.Transcription`, with exact derivatives.
 
-CasADi differentiates the whole NLP algorithmically (skeleton, muscles, contact): first and
-second derivatives are exact, no finite differences. The SX node function is expanded into the
-NLP (``expand``), which evaluates faster than the MX graph (not with a finite-difference node
-function, which stays a black box). ``SolverOptions.hessian_approximation`` chooses IPOPT's
+CasADi differentiates the NLP algorithmically (skeleton, muscles, contact): first and second
+derivatives are exact, no finite differences. They are assembled from one mesh point's
+(core.derivatives), compiled to machine code once per model (core.compiled,
+``SolverOptions.compiled_derivatives``) or evaluated by CasADi's virtual machine. A
+finite-difference node function stays a black box inside CasADi's own derivatives of the NLP. ``SolverOptions.hessian_approximation`` chooses IPOPT's
 Hessian: "exact" (CasADi's) or "limited-memory" (IPOPT's L-BFGS from the exact gradients, as
 Moco's default; no Hessian is built or evaluated, and the only choice with finite differences).
 MUMPS is the linear solver (HSL is not available here). The options are parameters of
@@ -28,6 +29,8 @@ import time
 import casadi as ca
 import numpy as np
 
+from .compiled import compiler, default_cache_directory
+from .derivatives import NlpDerivatives
 from .progress import IterationReporter
 from .transcription import Transcription
 
@@ -47,6 +50,7 @@ class SolverOptions:
     blas_threads: int = 1             # threads of CasADi's OpenBLAS (MUMPS's dense kernels); 0: leave as is
     hessian_approximation: str = "exact"   # or "limited-memory" (IPOPT's L-BFGS)
     regularization_decrease: float | None = None   # IPOPT's perturb_dec_fact; None: IPOPT's (1/3)
+    compiled_derivatives: bool = True  # compile the mesh point's derivatives (core.compiled) if a C compiler exists
 
     def __post_init__(self):
         if self.hessian_approximation not in HESSIAN_APPROXIMATIONS:
@@ -110,9 +114,10 @@ def blas_threads() -> int | None:
 
 class Solver:
     """IPOPT built once for a transcription's NLP, then solved from any transcription of the same
-    signature (another target speed, W1-W3 or M_ref: the NLP's parameters). Building is most of
-    a solve's set-up: CasADi expands the NLP and generates its derivatives (34 s for step 2 at
-    50 intervals). ``options.max_wall_time`` is enforced per solve, by the iteration callback,
+    signature (another target speed, W1-W3 or M_ref: the NLP's parameters). Building assembles the
+    NLP's derivatives from one mesh point's (about 3 s for step 2 at 50 intervals, once the
+    point's derivatives are compiled; the first build of a model compiles them, about 70 s on
+    two cores). ``options.max_wall_time`` is enforced per solve, by the iteration callback,
     so a built solver serves any budget. One solve at a time."""
 
     def __init__(self, tr: Transcription, options: SolverOptions = SolverOptions()):
@@ -131,9 +136,18 @@ class Solver:
             ipopt["perturb_dec_fact"] = options.regularization_decrease
         if options.warm_start:
             ipopt.update({"bound_push": 1e-8, "bound_frac": 1e-8, "mu_init": 1e-4})
-        monitor = IterationReporter(tr.nlp)
-        self.nlpsol = ca.nlpsol("pitch", "ipopt", tr.nlp, {"expand": not tr.finite_differences, "print_time": False,
-                                                           "ipopt": ipopt, "iteration_callback": monitor})
+        nlp, options_nlp = tr.nlp, {"print_time": False, "ipopt": ipopt}
+        if tr.finite_differences:   # CasADi's derivatives of the MX NLP around the black-box node function
+            lam = ca.MX.sym("lam_g", nlp["g"].shape[0])
+            gradient = ca.Function("lagrangian_gradient", [nlp["x"], nlp["p"], lam],
+                                   [ca.gradient(nlp["f"] + ca.dot(lam, nlp["g"]), nlp["x"])])
+        else:                       # exact, assembled from one mesh point (core.derivatives)
+            compile_here = default_cache_directory() if options.compiled_derivatives and compiler() else None
+            derivatives = NlpDerivatives(tr, compile_here)
+            options_nlp.update(derivatives.options())
+            gradient = derivatives.lagrangian_gradient
+        monitor = IterationReporter(gradient)
+        self.nlpsol = ca.nlpsol("pitch", "ipopt", nlp, {**options_nlp, "iteration_callback": monitor})
         self.monitor = monitor   # after nlpsol: it must outlive the nlpsol, which calls it (see __del__)
         self._lock = threading.Lock()
 

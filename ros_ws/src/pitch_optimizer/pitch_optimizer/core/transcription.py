@@ -26,13 +26,21 @@ from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 
 from .cache import digest
-from .node_model import Weights, node_function
+from .node_model import USED_OUTPUTS, node_function, stacked_outputs, unstack
 
 # Variable blocks: name -> (rows, scale). Physical value = scale * NLP variable.
 BLOCKS = (("q", 34, 1.0), ("v", 34, 10.0), ("a", 34, 100.0), ("u", 34, 1.0), ("e", 15, 1.0), ("act", 15, 1.0),
           ("lam", 3, 1000.0), ("gamma", 3, 0.01))
 # Parameters of the predictive NLP (its vector p): a built solver serves every value of them.
 PARAMETERS = ("target_ball_speed", "w1_ball_speed", "w2_foot_speed", "w3_valgus", "valgus_reference")
+
+
+@dataclasses.dataclass(frozen=True)
+class Weights:
+    """Effort weights C_i per actuator (34) and per muscle excitation (15)."""
+
+    actuators: np.ndarray
+    muscles: np.ndarray
 
 
 @dataclasses.dataclass(frozen=True)
@@ -72,7 +80,7 @@ class Transcription:
         M = n_intervals + 1
         self.M = M
         self.finite_differences = finite_differences
-        self.node = node_function(model, muscles, weights, finite_differences)
+        self.node = node_function(model, muscles, finite_differences)
         # Decision vector: tf, then each block as a (rows x M) matrix, column-major.
         self.x = ca.MX.sym("x", 1 + sum(rows for _, rows, _ in BLOCKS) * M)
         offset = 1
@@ -88,10 +96,18 @@ class Transcription:
         self.signature = self._signature(weights)
         tf = self.x[0]
         h = tf / n_intervals
-        out = self.node.map(M)(mats["q"], mats["v"], mats["a"], mats["u"], mats["e"], mats["act"], mats["lam"])
-        dyn, rate, rear_pos, rear_vel, ball_vel, foot_vel, effort, valgus = out[:8]
-        jac_t, rear_acc = out[10], out[11]  # 34 x 3M, 3 x M
-        contact = out[8][:, -2:]            # lead heel and toe forces at release, 3 x 2
+        inputs = [mats[name] for name in self.node.name_in()]
+        self.node_inputs = ca.vertcat(*inputs)   # z_k in column k: each node's inputs, linear in x
+        # The NLP below is written on symbols Y of the node outputs it uses (node_outputs, one
+        # column per mesh point), then composed with the mapped node function: the same
+        # expressions serve the NLP and its structured derivatives (core.derivatives).
+        self.node_outputs = stacked_outputs(self.node, USED_OUTPUTS)
+        Y = ca.MX.sym("Y", self.node_outputs.size1_out(0), M)
+        used = dict(zip(USED_OUTPUTS, unstack(self.node, USED_OUTPUTS, Y)))
+        dyn, rate, rear_pos, rear_vel, ball_vel, foot_vel, valgus = (used[n] for n in USED_OUTPUTS[:7])
+        effort = ca.mtimes(ca.DM(weights.actuators).T, mats["u"] ** 2) + ca.mtimes(ca.DM(weights.muscles).T, mats["e"] ** 2)
+        jac_t, rear_acc = used["rear_jac_t"], used["rear_acc"]  # 34 x 3M, 3 x M
+        contact = used["contact"][:, -2:]   # lead heel and toe forces at release, 3 x 2
 
         def trapz(row):
             return h * (ca.sum2(row) - 0.5 * (row[:, 0] + row[:, -1]))
@@ -134,10 +150,13 @@ class Transcription:
             err = mats["q"] - ca.DM(ref_q.T)
             cost += trapz(ca.sum1(err ** 2)) / tf
             tf_bounds = (float(goal.reference_time[-1]),) * 2
-        self.nlp = {"x": self.x, "p": self.p, "f": cost, "g": ca.vertcat(*g)}
+        self.outer = ca.Function("outer", [self.x, self.p, Y], [cost, ca.vertcat(*g)], ["x", "p", "Y"], ["f", "g"])
+        f, g_all = self.outer(self.x, self.p, self.node_outputs.map(M)(*inputs))
+        self.nlp = {"x": self.x, "p": self.p, "f": f, "g": g_all}
         self.lbg, self.ubg = np.concatenate(lbg), np.concatenate(ubg)
         self.lbx, self.ubx = self._bounds(tf_bounds)
-        self.outputs = ca.Function("outputs", [self.x, self.p], [tf, *[mats[n] for n, _, _ in BLOCKS], *out, cost])
+        out = self.node.map(M)(*inputs)
+        self.outputs = ca.Function("outputs", [self.x, self.p], [tf, *[mats[n] for n, _, _ in BLOCKS], *out, f])
 
     def _signature(self, weights: Weights) -> str:
         """Digest of everything the NLP's expressions hold as constants (not its parameters,

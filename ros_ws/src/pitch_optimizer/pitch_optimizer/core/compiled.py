@@ -1,0 +1,69 @@
+"""CasADi functions compiled to machine code with the C compiler, cached on disk by their source.
+
+CasADi generates C for a function; gcc compiles it to a shared library that ``ca.external``
+loads. The library is named by a digest of the C source and the compiler flags, so a function
+is compiled once per machine (the first solve of a model) and found again by every later
+process; a changed model or weight makes another source, hence another library. Libraries are
+written under a temporary name and renamed when complete: an interrupted compilation leaves no
+library that a later process would load.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import pathlib
+import shutil
+import subprocess
+import tempfile
+
+import casadi as ca
+
+COMPILER_FLAGS = ("-O1", "-fPIC", "-shared")
+
+
+def default_cache_directory() -> pathlib.Path:
+    """$PITCH_COMPILE_CACHE, else $XDG_CACHE_HOME/pitch-sim (~/.cache/pitch-sim)."""
+    if os.environ.get("PITCH_COMPILE_CACHE"):
+        return pathlib.Path(os.environ["PITCH_COMPILE_CACHE"])
+    return pathlib.Path(os.environ.get("XDG_CACHE_HOME") or pathlib.Path.home() / ".cache") / "pitch-sim"
+
+
+def compiler() -> str | None:
+    """The C compiler used (gcc, else cc), or None if there is none."""
+    return shutil.which("gcc") or shutil.which("cc")
+
+
+def compiled(functions: list[ca.Function], directory: pathlib.Path) -> list[ca.Function]:
+    """``functions`` compiled (in parallel, those not in ``directory`` yet) and loaded."""
+    directory.mkdir(parents=True, exist_ok=True)
+    cc = compiler()
+    if cc is None:
+        raise RuntimeError("no C compiler (gcc or cc) on PATH to compile the NLP's derivatives")
+    jobs, libraries = [], []
+    with tempfile.TemporaryDirectory(dir=directory) as work:
+        for function in functions:
+            generator = ca.CodeGenerator(f"{function.name()}.c", {"with_header": False})
+            generator.add(function)
+            source = generator.dump()
+            digest = hashlib.sha256("\0".join([source, cc, *COMPILER_FLAGS]).encode()).hexdigest()[:20]
+            library = directory / f"{function.name()}_{digest}.so"
+            libraries.append(library)
+            if library.exists():
+                continue
+            c_file = pathlib.Path(work) / f"{function.name()}.c"
+            c_file.write_text(source)
+            partial = pathlib.Path(work) / library.name
+            jobs.append((subprocess.Popen([cc, *COMPILER_FLAGS, str(c_file), "-o", str(partial)],
+                                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT), partial, library))
+        try:
+            for process, partial, library in jobs:
+                output = process.communicate()[0]
+                if process.returncode:
+                    raise RuntimeError(f"{cc} failed on {library.name}: {output.decode(errors='replace')[-2000:]}")
+                os.replace(partial, library)
+        finally:            # an error or an interrupt: stop the other compilations
+            for process, _, _ in jobs:
+                if process.poll() is None:
+                    process.kill()
+                    process.wait()
+    return [ca.external(function.name(), str(library)) for function, library in zip(functions, libraries)]

@@ -1,0 +1,64 @@
+"""The NLP's structured derivatives (one mesh point's, assembled) against CasADi's derivatives of
+the whole expanded NLP, and the on-disk cache of compiled functions."""
+import casadi as ca
+import numpy as np
+import pytest
+
+from pitch_model.core.muscles import MuscleSet
+from pitch_optimizer.core.compiled import compiled, default_cache_directory
+from pitch_optimizer.core.derivatives import NlpDerivatives
+from pitch_optimizer.core.reference import default_reference
+from pitch_optimizer.core.transcription import Goal, Transcription, Weights
+
+
+def _reference_derivatives(tr, x, lam_f, lam_g):
+    """f, grad f, g, dg/dx and the Hessian's upper triangle, by CasADi from the expanded NLP."""
+    f, g = tr.nlp["f"], tr.nlp["g"]
+    lagrangian = lam_f * f + ca.dot(ca.MX(lam_g), g)
+    function = ca.Function("reference", [tr.x, tr.p], [f, ca.gradient(f, tr.x), g, ca.jacobian(g, tr.x),
+                                                       ca.triu(ca.hessian(lagrangian, tr.x)[0])]).expand()
+    return [np.array(ca.densify(v)) for v in function(x, tr.parameter_values)]
+
+
+def _goals(pitcher):
+    reference = default_reference(pitcher)
+    time = np.linspace(0.0, reference.time[-1], 50)
+    return [Goal(kind="predictive", target_ball_speed=41.6, w3_valgus=1.0, valgus_reference=30.0),   # Eq. (3)
+            Goal(kind="tracking", reference_time=time, reference_q=reference.at(time)[0])]
+
+
+@pytest.mark.parametrize("goal_index", [0, 1], ids=["predictive-eq3", "tracking"])
+def test_structured_derivatives_equal_casadis_of_the_expanded_nlp(pitcher, goal_index):
+    muscles = MuscleSet.build(pitcher)
+    weights = Weights(np.linspace(1e-3, 1.0, 34), np.full(15, 2e-3))
+    tr = Transcription(pitcher, muscles, weights, _goals(pitcher)[goal_index], 5)
+    rng = np.random.default_rng(goal_index)
+    x = tr.static_guess(0.7) + 0.1 * rng.standard_normal(tr.x.shape[0])
+    lam_g = rng.standard_normal(tr.nlp["g"].shape[0])
+    expected = _reference_derivatives(tr, x, 0.7, lam_g)
+    for derivatives in (NlpDerivatives(tr, default_cache_directory()), NlpDerivatives(tr)):   # compiled, virtual machine
+        f, grad = derivatives.grad_f(x, tr.parameter_values)
+        g, jac = derivatives.jac_g(x, tr.parameter_values)
+        hess = derivatives.hess_lag(x, tr.parameter_values, 0.7, lam_g)
+        got = [np.array(ca.densify(v)) for v in (f, grad, g, jac, hess)]
+        for name, want, have in zip(("f", "grad_f", "g", "jac_g", "hess_lag"), expected, got):
+            assert have.shape == want.shape, name
+            assert np.abs(have - want).max() <= 1e-12 * max(1.0, np.abs(want).max()), name
+        lagrangian_gradient = np.array(derivatives.lagrangian_gradient(x, tr.parameter_values, lam_g)).ravel()
+        assert np.allclose(lagrangian_gradient, expected[1].ravel() + expected[3].T @ lam_g, rtol=0, atol=1e-9)
+
+
+def test_compiled_functions_are_cached_by_their_source(tmp_path):
+    x, y = ca.SX.sym("x", 3), ca.SX.sym("y")
+    first = ca.Function("first", [x, y], [ca.sin(x) * y])
+    loaded, = compiled([first], tmp_path)
+    libraries = sorted(tmp_path.glob("*.so"))
+    assert len(libraries) == 1 and list(tmp_path.iterdir()) == libraries   # no partial files left
+    assert np.allclose(np.array(loaded([0.1, 0.2, 0.3], 2.0)), np.array(first([0.1, 0.2, 0.3], 2.0)), rtol=0, atol=1e-15)
+    stamp = libraries[0].stat().st_mtime_ns
+    compiled([first], tmp_path)                                            # found, not compiled again
+    assert sorted(tmp_path.glob("*.so")) == libraries and libraries[0].stat().st_mtime_ns == stamp
+    changed = ca.Function("first", [x, y], [ca.cos(x) * y])              # same name, other source
+    other, = compiled([changed], tmp_path)
+    assert len(list(tmp_path.glob("*.so"))) == 2
+    assert np.allclose(np.array(other([0.1, 0.2, 0.3], 2.0)).ravel(), 2.0 * np.cos([0.1, 0.2, 0.3]), rtol=0, atol=1e-15)
