@@ -1,5 +1,12 @@
 """The NLP's structured derivatives (one mesh point's, assembled) against CasADi's derivatives of
 the whole expanded NLP, and the on-disk cache of compiled functions."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
 import casadi as ca
 import numpy as np
 import pytest
@@ -62,3 +69,29 @@ def test_compiled_functions_are_cached_by_their_source(tmp_path):
     other, = compiled([changed], tmp_path)
     assert len(list(tmp_path.glob("*.so"))) == 2
     assert np.allclose(np.array(other([0.1, 0.2, 0.3], 2.0)).ravel(), 2.0 * np.cos([0.1, 0.2, 0.3]), rtol=0, atol=1e-15)
+
+
+def test_a_killed_compilation_leaves_no_library_and_the_next_one_compiles(tmp_path):
+    """SIGKILL during gcc: nothing under the library's name, so no later process loads a partial one."""
+    script = textwrap.dedent(f"""
+        import pathlib, casadi as ca
+        from pitch_optimizer.core.compiled import compiled
+        x = ca.SX.sym("x", 60)
+        y = x
+        for _ in range(40):
+            y = ca.sin(ca.mtimes(ca.DM.ones(60, 60) / 60.0, y)) + x
+        compiled([ca.Function("large", [x], [y])], pathlib.Path({str(tmp_path)!r}))   # gcc takes seconds
+    """)
+    job = subprocess.Popen([sys.executable, "-c", script], start_new_session=True)
+    deadline = time.monotonic() + 60
+    while not any(p.suffix == ".c" for p in tmp_path.rglob("*")) and time.monotonic() < deadline:
+        time.sleep(0.02)   # until the source is written: gcc starts next
+    time.sleep(0.5)
+    assert job.poll() is None, "the compilation ended before it was killed"
+    os.killpg(job.pid, signal.SIGKILL)   # python and its gcc
+    job.wait()
+    assert not list(tmp_path.glob("*.so"))
+    x = ca.SX.sym("x", 2)
+    small, = compiled([ca.Function("small", [x], [x * 2])], tmp_path)
+    assert np.array(small([1.0, 2.0])).ravel().tolist() == [2.0, 4.0]
+    assert [p.name for p in tmp_path.glob("*.so")] == [p.name for p in tmp_path.glob("small_*.so")]

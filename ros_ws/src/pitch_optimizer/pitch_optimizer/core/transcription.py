@@ -2,8 +2,9 @@
 
 Why trapezoidal: the implicit dynamics residual is enforced at every mesh point and the
 quadrature of the effort integrand uses the same points, so one mapped node function serves
-both; Hermite-Simpson would double the evaluations per interval for a smoothness the
-piecewise-linear controls of the paper (Section 2.2) do not have.
+the whole NLP (and its derivatives, core.derivatives); Hermite-Simpson would double the
+evaluations per interval for a smoothness the piecewise-linear controls of the paper (Section
+2.2) do not have.
 
 Mesh over normalized time [0, 1] with the duration tf a variable (free final time). Variables
 per mesh point: q, v, a (accelerations: implicit dynamics), u (actuator controls), e
