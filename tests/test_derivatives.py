@@ -13,7 +13,7 @@ import pytest
 
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.compiled import compiled, default_cache_directory
-from pitch_optimizer.core.derivatives import NlpDerivatives
+from pitch_optimizer.core.derivatives import NlpDerivatives, uncompiled
 from pitch_optimizer.core.reference import default_reference
 from pitch_optimizer.core.transcription import Goal, Transcription, Weights
 
@@ -95,3 +95,11 @@ def test_a_killed_compilation_leaves_no_library_and_the_next_one_compiles(tmp_pa
     small, = compiled([ca.Function("small", [x], [x * 2])], tmp_path)
     assert np.array(small([1.0, 2.0])).ravel().tolist() == [2.0, 4.0]
     assert [p.name for p in tmp_path.glob("*.so")] == [p.name for p in tmp_path.glob("small_*.so")]
+
+
+def test_uncompiled_names_the_point_functions_a_directory_lacks(pitcher, tmp_path):
+    muscles = MuscleSet.build(pitcher)
+    assert uncompiled(pitcher, muscles, tmp_path) == ["point_y", "point_jac", "point_hess", "point_vjp"]
+    tr = Transcription(pitcher, muscles, Weights(np.full(34, 1e-3), np.full(15, 1e-3)), _goals(pitcher)[0], 5)
+    NlpDerivatives(tr, default_cache_directory())          # compiles what the cache lacks
+    assert uncompiled(pitcher, muscles, default_cache_directory()) == []

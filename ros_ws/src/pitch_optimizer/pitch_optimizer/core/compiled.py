@@ -33,6 +33,23 @@ def compiler() -> str | None:
     return shutil.which("gcc") or shutil.which("cc")
 
 
+def _source(function: ca.Function) -> str:
+    generator = ca.CodeGenerator(f"{function.name()}.c", {"with_header": False})
+    generator.add(function)
+    return generator.dump()
+
+
+def _library(function: ca.Function, source: str, directory: pathlib.Path, cc: str) -> pathlib.Path:
+    digest = hashlib.sha256("\0".join([source, cc, *COMPILER_FLAGS]).encode()).hexdigest()[:20]
+    return directory / f"{function.name()}_{digest}.so"
+
+
+def missing(functions: list[ca.Function], directory: pathlib.Path) -> list[str]:
+    """Names of ``functions`` that :func:`compiled` would compile (not in ``directory`` yet)."""
+    cc = compiler() or ""
+    return [f.name() for f in functions if not _library(f, _source(f), directory, cc).exists()]
+
+
 def compiled(functions: list[ca.Function], directory: pathlib.Path) -> list[ca.Function]:
     """``functions`` compiled (in parallel, those not in ``directory`` yet) and loaded."""
     directory.mkdir(parents=True, exist_ok=True)
@@ -42,11 +59,8 @@ def compiled(functions: list[ca.Function], directory: pathlib.Path) -> list[ca.F
     jobs, libraries = [], []
     with tempfile.TemporaryDirectory(dir=directory) as work:
         for function in functions:
-            generator = ca.CodeGenerator(f"{function.name()}.c", {"with_header": False})
-            generator.add(function)
-            source = generator.dump()
-            digest = hashlib.sha256("\0".join([source, cc, *COMPILER_FLAGS]).encode()).hexdigest()[:20]
-            library = directory / f"{function.name()}_{digest}.so"
+            source = _source(function)
+            library = _library(function, source, directory, cc)
             libraries.append(library)
             if library.exists():
                 continue

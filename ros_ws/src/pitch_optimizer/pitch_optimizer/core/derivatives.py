@@ -22,7 +22,28 @@ import pathlib
 import casadi as ca
 import numpy as np
 
-from .compiled import compiled
+from .compiled import compiled, missing
+from .node_model import node_function, stacked_outputs
+
+
+def point_functions(node_outputs: ca.Function) -> list[ca.Function]:
+    """One mesh point's y(z), dy/dz, d2(mu^T y)/dz2 and (dy/dz)^T mu, with z the node's inputs
+    stacked (``node_outputs``: core.node_model.stacked_outputs; SX)."""
+    z = ca.SX.sym("z", sum(node_outputs.size1_in(i) for i in range(node_outputs.n_in())))
+    parts, row = [], 0
+    for i in range(node_outputs.n_in()):
+        parts.append(z[row:row + node_outputs.size1_in(i)])
+        row += node_outputs.size1_in(i)
+    y = node_outputs(*parts)
+    mu = ca.SX.sym("mu", y.shape[0])
+    return [ca.Function("point_y", [z], [y]), ca.Function("point_jac", [z], [ca.jacobian(y, z)]),
+            ca.Function("point_hess", [z, mu], [ca.hessian(ca.dot(mu, y), z)[0]]),
+            ca.Function("point_vjp", [z, mu], [ca.jtimes(y, z, mu, True)])]
+
+
+def uncompiled(model, muscles, directory: pathlib.Path) -> list[str]:
+    """The point functions of ``model`` and ``muscles`` that are not compiled in ``directory`` yet."""
+    return missing(point_functions(stacked_outputs(node_function(model, muscles))), directory)
 
 
 def _blockdiag(mapped: ca.MX, block: ca.Sparsity, count: int) -> ca.MX:
@@ -45,20 +66,7 @@ class NlpDerivatives:
         selection = ca.Function("selection", [x], [ca.jacobian(ca.vec(tr.node_inputs), x)])
         D = ca.DM(selection(np.zeros(nx)))                # constant: z = D x
         nz = D.shape[0] // M
-
-        # One mesh point: y(z), its Jacobian and the Hessian of mu^T y (SX, one stacked input).
-        z = ca.SX.sym("z", nz)
-        parts, row = [], 0
-        for i in range(tr.node_outputs.n_in()):
-            rows = tr.node_outputs.size1_in(i)
-            parts.append(z[row:row + rows])
-            row += rows
-        y = tr.node_outputs(*parts)
-        mu = ca.SX.sym("mu", ny)
-        point_y = ca.Function("point_y", [z], [y])
-        point_jac = ca.Function("point_jac", [z], [ca.jacobian(y, z)])
-        point_hess = ca.Function("point_hess", [z, mu], [ca.hessian(ca.dot(mu, y), z)[0]])
-        point_vjp = ca.Function("point_vjp", [z, mu], [ca.jtimes(y, z, mu, True)])   # (dy/dz)^T mu
+        point_y, point_jac, point_hess, point_vjp = point_functions(tr.node_outputs)
         if compile_directory is not None:
             point_y, point_jac, point_hess, point_vjp = compiled([point_y, point_jac, point_hess, point_vjp],
                                                                   compile_directory)

@@ -40,6 +40,8 @@ from pitch_model.core.share import default_output_root
 from pitch_model.node.model_node import as_float64
 from pitch_model.node.spin import spin
 from pitch_optimizer.core.cases import RequestError, resolve
+from pitch_optimizer.core.compiled import compiler, default_cache_directory
+from pitch_optimizer.core.derivatives import uncompiled
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.reference import default_reference, load_reference
 from pitch_optimizer.core.results import save_solution, trajectory_arrays
@@ -77,6 +79,12 @@ class PitchOptimizerNode(Node):
         self.trajectory_pub = self.create_publisher(PitchTrajectory, "/pitch/trajectory", TRAJECTORY_QOS)
         self.progress_pub = self.create_publisher(SolveProgress, "/pitch/solve_progress", 10)
         self.create_service(SolveCase, "/solve_case", self.on_solve_case, callback_group=ReentrantCallbackGroup())
+        directory = default_cache_directory()
+        if compiler() is None:
+            self.get_logger().info("no C compiler: the NLP's derivatives run in CasADi's virtual machine")
+        elif uncompiled(self.model, self.muscles, directory):
+            self.get_logger().info(f"the first solve compiles this model's derivatives into {directory} "
+                                   "(about a minute on two cores, once)")
         self.get_logger().info("ready: /solve_case")
 
     def _defaults(self) -> dict:
