@@ -3,7 +3,7 @@ pitch_optimizer:
   ros__parameters:
     mesh_intervals: 50      # default collocation intervals of a solve
     max_iterations: 3000    # IPOPT iterations per step (tracking, predictive)
-    max_wall_time: 1800.0   # s for both steps together: Case 1 cold at 50 intervals takes 5 min here
+    max_wall_time: 1800.0   # s for both steps together: Case 1 cold at 50 intervals takes 5 to 6 min here
     tolerance: 1.0e-6       # IPOPT tol and constr_viol_tol of step 2 (the predicted pitch)
     tracking_tolerance: 1.0e-2   # IPOPT tol, constr_viol_tol and compl_inf_tol of step 1 (only step 2's guess)
     hessian_approximation: exact                    # IPOPT's Hessian in step 2: exact (CasADi) or limited-memory
