@@ -3,7 +3,7 @@
 CasADi generates C for a function; gcc compiles it to a shared library that ``ca.external``
 loads. The library is named by a digest of the C source and the compiler flags, so a function
 is compiled once per machine (the first solve of a model) and found again by every later
-process; a changed model or weight makes another source, hence another library. Libraries are
+process; a changed model makes another source, hence another library. Libraries are
 written under a temporary name and renamed when complete: an interrupted compilation leaves no
 library that a later process would load.
 """
