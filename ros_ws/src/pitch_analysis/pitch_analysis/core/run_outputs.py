@@ -21,6 +21,7 @@ import dataclasses
 import json
 import os
 import pathlib
+import threading
 import time
 
 import yaml
@@ -73,7 +74,8 @@ def _write_json(path: pathlib.Path, content: dict) -> None:
 
 
 def _point_latest(root: pathlib.Path, directory: pathlib.Path) -> None:
-    link, partial = root / "latest", root / ".latest.partial"
+    # A partial link of this process and thread's own: two writers at once must not share one.
+    link, partial = root / "latest", root / f".latest.{os.getpid()}.{threading.get_ident()}.partial"
     if partial.is_symlink() or partial.exists():
         partial.unlink()
     partial.symlink_to(directory.name)
