@@ -103,3 +103,17 @@ def test_uncompiled_names_the_point_functions_a_directory_lacks(pitcher, tmp_pat
     tr = Transcription(pitcher, muscles, Weights(np.full(34, 1e-3), np.full(15, 1e-3)), _goals(pitcher)[0], 5)
     NlpDerivatives(tr, default_cache_directory())          # compiles what the cache lacks
     assert uncompiled(pitcher, muscles, default_cache_directory()) == []
+
+
+def test_the_finite_difference_nlp_keeps_its_node_a_black_box(pitcher):
+    """The benchmark's finite-difference problem (tests/benchmarks/solve_case.py) must differentiate
+    the node numerically: its Jacobian is close to the exact one, but not equal to it."""
+    muscles = MuscleSet.build(pitcher)
+    weights = Weights(np.full(34, 1e-3), np.full(15, 1e-3))
+    goal = _goals(pitcher)[0]
+    exact, numeric = (Transcription(pitcher, muscles, weights, goal, 5, fd) for fd in (False, True))
+    x = exact.static_guess(0.7) + 0.05 * np.random.default_rng(3).standard_normal(exact.x.shape[0])
+    jac = [np.array(ca.densify(ca.Function("j", [tr.x, tr.p], [ca.jacobian(tr.nlp["g"], tr.x)])(x, tr.parameter_values)))
+           for tr in (exact, numeric)]
+    difference = np.abs(jac[1] - jac[0]).max() / np.abs(jac[0]).max()
+    assert 1e-12 < difference < 1e-4

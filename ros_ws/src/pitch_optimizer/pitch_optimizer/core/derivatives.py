@@ -48,8 +48,7 @@ def uncompiled(model, muscles, directory: pathlib.Path) -> list[str]:
 
 def _blockdiag(mapped: ca.MX, block: ca.Sparsity, count: int) -> ca.MX:
     """``count`` blocks side by side (a map's output, rows x cols*count) as a block diagonal."""
-    pattern = ca.diagcat(*[block] * count)
-    return ca.MX(pattern, mapped.nz[:]) if pattern.nnz() else ca.MX(pattern.size1(), pattern.size2())
+    return ca.MX(ca.diagcat(*[block] * count), mapped.nz[:])
 
 
 class NlpDerivatives:

@@ -85,10 +85,12 @@ USED_OUTPUTS = ("dyn", "act_rate", "rear_pos", "rear_vel", "ball_vel", "foot_vel
                 "rear_acc")
 
 
-def stacked_outputs(node: ca.Function, names=USED_OUTPUTS) -> ca.Function:
+def stacked_outputs(node: ca.Function, names=USED_OUTPUTS, black_box: bool = False) -> ca.Function:
     """``node`` with the outputs ``names`` stacked into one column (each output's column-major
-    entries, in turn): the node's outputs as one vector y(z), for the NLP's structured derivatives."""
-    symbols = node.sx_in() if node.is_a("SXFunction") else node.mx_in()
+    entries, in turn): the node's outputs as one vector y(z), for the NLP's structured derivatives.
+    ``black_box``: call ``node`` (MX) instead of inlining its expressions (SX), so that its own
+    derivative options (finite differences) stay in force."""
+    symbols = node.mx_in() if black_box else node.sx_in()
     values = node.call(dict(zip(node.name_in(), symbols)))
     return ca.Function(f"{node.name()}_stacked", symbols, [ca.vertcat(*[ca.vec(values[n]) for n in names])],
                        node.name_in(), ["y"])

@@ -102,7 +102,7 @@ class Transcription:
         # The NLP below is written on symbols Y of the node outputs it uses (node_outputs, one
         # column per mesh point), then composed with the mapped node function: the same
         # expressions serve the NLP and its structured derivatives (core.derivatives).
-        self.node_outputs = stacked_outputs(self.node, USED_OUTPUTS)
+        self.node_outputs = stacked_outputs(self.node, USED_OUTPUTS, black_box=finite_differences)
         Y = ca.MX.sym("Y", self.node_outputs.size1_out(0), M)
         used = dict(zip(USED_OUTPUTS, unstack(self.node, USED_OUTPUTS, Y)))
         dyn, rate, rear_pos, rear_vel, ball_vel, foot_vel, valgus = (used[n] for n in USED_OUTPUTS[:7])
