@@ -21,6 +21,8 @@ def test_overrides_and_custom_case():
     assert spec.target_ball_speed == 40.0 and spec.w1_ball_speed == 20.0 and spec.w2_foot_speed == 5
     assert spec.mesh_intervals == 12 and spec.max_wall_time == 30.0
     assert resolve(3, {"target_ball_speed": 41.6}, DEFAULTS).w3_valgus == 1  # Case 3 at 93 mph
+    assert spec.support_fraction == 0.0                                      # the paper's problem by default
+    assert resolve(1, {"support_fraction": 0.2}, DEFAULTS).support_fraction == 0.2
 
 
 @pytest.mark.parametrize("case_id, overrides, reason", [
@@ -34,6 +36,9 @@ def test_overrides_and_custom_case():
     (1, {"mesh_intervals": 1001}, "mesh_intervals"),
     (1, {"max_wall_time": -1.0}, "negative"),
     (1, {"max_wall_time": math.inf}, "finite"),
+    (1, {"support_fraction": 1.5}, "at most 1"),
+    (1, {"support_fraction": -0.2}, "negative"),
+    (1, {"support_fraction": math.nan}, "finite"),
 ])
 def test_bad_requests_are_refused_with_a_reason(case_id, overrides, reason):
     with pytest.raises(RequestError, match=reason):

@@ -21,7 +21,7 @@ def test_ros_wheel_cmake_exports_are_repaired_and_repair_is_idempotent():
 def test_solve_case_request_and_response_carry_the_documented_fields():
     request = SolveCase.Request(case_id=1)
     for field in ("target_ball_speed", "w1_ball_speed", "w2_foot_speed", "w3_valgus", "c_shoulder_rotation",
-                  "mesh_intervals", "max_iterations", "max_wall_time"):
+                  "support_fraction", "mesh_intervals", "max_iterations", "max_wall_time"):
         assert hasattr(request, field)
     response = SolveCase.Response()
     for field in ("success", "message", "solver_status", "achieved_ball_speed", "motion_duration", "objective",

@@ -29,6 +29,17 @@ defaults:
   valgus_reference: tracking_peak
   # The valgus side only (Appendix C): max(M, 0) made smooth, 0.5 (M + sqrt(M^2 + s^2)), s in N m.
   valgus_smoothing: 1.0
+  # Beyond the paper, off unless a request asks: over the last support_fraction of the motion
+  # (mesh points at normalized time >= 1 - support_fraction) the feet together (rear-foot
+  # constraint force plus lead-foot spheres) carry at least support_load_bw body weights
+  # vertically. The paper's problem ends at release and nothing in it keeps the body up: our
+  # Eq. (1) optima sink and, at release, fall (the feet carry about 0.4 BW, README "Realism").
+  # A body whose feet carry less than its weight accelerates downward, so 1 BW is the least
+  # that stops the fall (Newton's second law, not a measured figure); pitchers' landing legs
+  # brace against 0.72 BW of horizontal force on force plates (MacWilliams BA, Choi T, Perezous
+  # MK, Chao EY, McFarland EG, Am J Sports Med 26(1):66-71, 1998).
+  support_fraction: 0.0
+  support_load_bw: 1.0
 
 cases:
   1: {name: "93 mph", target_ball_speed: 41.6}                       # [attias, Section 2.4]

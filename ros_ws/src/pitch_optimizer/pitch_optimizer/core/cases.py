@@ -31,6 +31,7 @@ class CaseSpec:
     w3_valgus: float
     c_shoulder_rotation: float
     c_other: float
+    support_fraction: float        # last share of the motion in which the feet carry support_load_bw (0: none)
     mesh_intervals: int
     max_iterations: int
     max_wall_time: float           # s
@@ -72,6 +73,9 @@ def resolve(case_id: int, overrides: dict, defaults: dict, cases: dict | None = 
         raise RequestError("case_id 0 (custom) needs target_ball_speed > 0 (m/s)")
     weights = {k: _override(k, overrides.get(k), base[k])
                for k in ("w1_ball_speed", "w2_foot_speed", "w3_valgus", "c_shoulder_rotation")}
+    support = _override("support_fraction", overrides.get("support_fraction"), float(base["support_fraction"]))
+    if support > 1:
+        raise RequestError(f"support_fraction is a share of the motion, at most 1, got {support}")
     mesh = int(overrides.get("mesh_intervals") or defaults["mesh_intervals"])
     if not MESH_LIMITS[0] <= mesh <= MESH_LIMITS[1]:
         raise RequestError(f"mesh_intervals must be in [{MESH_LIMITS[0]}, {MESH_LIMITS[1]}], got {mesh}")
@@ -84,6 +88,7 @@ def resolve(case_id: int, overrides: dict, defaults: dict, cases: dict | None = 
         max_iterations=int(overrides.get("max_iterations") or defaults["max_iterations"]),
         max_wall_time=wall,
         c_other=float(constants["c_other"]),
+        support_fraction=support,
         constants=constants,
         **weights,
     )

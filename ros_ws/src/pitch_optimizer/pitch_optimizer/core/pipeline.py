@@ -25,6 +25,10 @@ perturb_dec_fact, 1/3 by default). 0.1 took a third fewer iterations in three of
 and 2 where 1/3 converged, at 12 the reverse (README, "A solve is two steps"). The default stays
 IPOPT's.
 
+A request's support condition (beyond the paper: the feet carry the body weight over the last
+share of the motion, ``CaseSpec.support_fraction``) is a constraint of step 2; where IPOPT finds
+it infeasible from step 1, step 2 continues: without it first, then with it from that optimum.
+
 With a :class:`SolverCache`, both steps' built solvers serve later requests on the same mesh:
 another target speed, W1-W3 or M_ref only changes the NLP's parameters. Building one takes
 seconds (core.derivatives), after the mesh point's derivatives are compiled once per model.
@@ -32,6 +36,7 @@ seconds (core.derivatives), after the mesh point's derivatives are compiled once
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 
 import numpy as np
@@ -101,16 +106,41 @@ def case_weights(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec) -> Wei
     return Weights(actuators, np.full(len(muscles.names), spec.c_other))
 
 
+def _support_by_continuation(supported: Transcription, weights: Weights, x0: np.ndarray, failed: SolveResult | None,
+                             options: SolverOptions, solvers: SolverCache, report, deadline: float) -> SolveResult:
+    """Step 2 with the support condition from the optimum without it (both from ``x0``); the
+    result counts the iterations and times of all three attempts (``failed``: the direct one)."""
+    free = Transcription(supported.model, supported.muscles, weights,
+                         dataclasses.replace(supported.goal, support_points=0), supported.N, supported.finite_differences)
+    attempts = [failed] if failed else []
+    attempts.append(solvers.solver(free, options).solve(free, x0, report, "unsupported", deadline))
+    if attempts[-1].converged:
+        attempts.append(solvers.solver(supported, options).solve(supported, attempts[-1].x, report, "supported", deadline))
+    return dataclasses.replace(attempts[-1], **{k: sum(getattr(a, k) for a in attempts) for k in
+                                                ("iterations", "wall_time", "function_time", "hessian_evaluations")})
+
+
+def support_points(fraction: float, n_intervals: int) -> int:
+    """How many of the last mesh points lie at normalized time >= 1 - ``fraction`` (0 for 0)."""
+    if fraction <= 0:
+        return 0
+    return n_intervals - math.ceil(n_intervals * (1.0 - fraction) - 1e-9) + 1
+
+
 def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, reference: ReferenceMotion | None = None,
                report=None, tolerance: float = 1e-6, finite_differences: bool = False,
                cache: TrackingCache | None = None, tracking_tolerance: float = 1e-2,
                tracking_hessian_approximation: str = "limited-memory", hessian_approximation: str = "exact",
-               solvers: SolverCache | None = None, regularization_decrease: float | None = None) -> CaseResult:
+               solvers: SolverCache | None = None, regularization_decrease: float | None = None,
+               support_continuation: str = "on_infeasible") -> CaseResult:
     """Step 1 (to ``tracking_tolerance``, IPOPT's ``tracking_hessian_approximation``) then step 2
     (to ``tolerance``, ``hessian_approximation``) within ``spec.max_wall_time`` together and
     ``spec.max_iterations`` each. With a ``cache``, a converged step 1 of the same inputs is
     reused instead of solved again; with ``solvers``, built solvers are.
-    ``regularization_decrease``: step 2's IPOPT perturb_dec_fact (None: IPOPT's 1/3)."""
+    ``regularization_decrease``: step 2's IPOPT perturb_dec_fact (None: IPOPT's 1/3).
+    ``support_continuation``: with a support condition (``spec.support_fraction``), step 2 is
+    solved with it from step 1 and, if IPOPT finds that infeasible ("on_infeasible"), or at
+    once ("always"), by continuation: without it first, then with it from that optimum."""
     start = time.perf_counter()
     deadline = start + spec.max_wall_time
     solvers = solvers if solvers is not None else SolverCache()
@@ -121,6 +151,8 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     q_ref, _, _ = reference.at(t_ref)
 
     # Both steps' options first: a bad Hessian name is refused before any solve.
+    if support_continuation not in ("on_infeasible", "always"):
+        raise ValueError(f"support_continuation must be 'on_infeasible' or 'always', not {support_continuation!r}")
     loose = SolverOptions(max_iterations=spec.max_iterations, tolerance=tracking_tolerance,
                           constraint_tolerance=tracking_tolerance, complementarity_tolerance=tracking_tolerance,
                           hessian_approximation=tracking_hessian_approximation)
@@ -154,9 +186,15 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
         duration_bounds=tuple(c["duration_bounds"]), elbow_speed_limit=np.radians(c["elbow_speed_limit"]),
         release_cone=np.radians(c["release_cone"]),
         release_lead_foot_load=model.pitcher.contact["ground_contact_threshold_bw"] * model.body_weight,
+        support_points=support_points(spec.support_fraction, spec.mesh_intervals),
+        support_load=c["support_load_bw"] * model.body_weight,
     )
     predictive = Transcription(model, muscles, weights, goal, spec.mesh_intervals, finite_differences)
-    step2 = solvers.solver(predictive, tight).solve(predictive, step1.x, report, "predictive", deadline)
+    step2 = None
+    if not (goal.support_points and support_continuation == "always"):
+        step2 = solvers.solver(predictive, tight).solve(predictive, step1.x, report, "predictive", deadline)
+    if goal.support_points and (step2 is None or step2.status == "Infeasible_Problem_Detected"):
+        step2 = _support_by_continuation(predictive, weights, step1.x, step2, tight, solvers, report, deadline)
     return CaseResult(spec, step1, step2, predictive.unpack(step2.x), predictive, step2.converged,
                       step2.status, time.perf_counter() - start, cached is not None)
 

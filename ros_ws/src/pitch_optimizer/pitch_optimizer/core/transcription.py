@@ -61,6 +61,8 @@ class Goal:
     duration_bounds: tuple[float, float] = (0.4, 1.0)
     release_cone: float = np.radians(10.0)     # rad, half-angle about +X (home plate) of the release velocity
     release_lead_foot_load: float = 0.0        # N, least vertical lead-foot ground reaction at release (planted)
+    support_points: int = 0                    # the last mesh points where the feet carry support_load (0: none)
+    support_load: float = 0.0                  # N, least vertical ground reaction of both feet together there
     elbow_speed_limit: float = np.radians(3000.0)   # rad/s
     reference_time: np.ndarray | None = None   # tracking: s, and q at those times [n, 34]
     reference_q: np.ndarray | None = None
@@ -139,6 +141,9 @@ class Transcription:
             add(ball_vel[0, -1] - np.cos(goal.release_cone) * ball_speed, 0.0, np.inf)   # toward home plate
             add(ca.sum2(contact[2, :]), goal.release_lead_foot_load, np.inf)             # lead foot planted
             add(foot_vel[:, -1], -goal.foot_speed_tolerance, goal.foot_speed_tolerance)
+            if goal.support_points:   # beyond the paper: the feet hold the body up at the end
+                feet = used["contact"][2, 0::2] + used["contact"][2, 1::2] + mats["lam"][2, :]   # 1 x M, N
+                add(feet[:, M - goal.support_points:] / model.body_weight, goal.support_load / model.body_weight, np.inf)
             cost += w1 * ((ball_speed - target) / target) ** 2
             cost += w2 * (foot_speed / goal.foot_speed_reference) ** 2
             if goal.w3_valgus:
@@ -165,7 +170,8 @@ class Transcription:
         goal = self.goal
         parts = [self.N, self.finite_differences, weights.actuators, weights.muscles, goal.kind == "predictive"]
         if goal.kind == "predictive":
-            parts += [goal.w3_valgus > 0, goal.valgus_smoothing, goal.foot_speed_reference, goal.release_cone]
+            parts += [goal.w3_valgus > 0, goal.valgus_smoothing, goal.foot_speed_reference, goal.release_cone,
+                      goal.support_points]
         else:
             parts += [goal.reference_time, goal.reference_q]
         return digest(*parts)

@@ -49,7 +49,7 @@ from pitch_optimizer.core.solver import HESSIAN_APPROXIMATIONS
 
 TRAJECTORY_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 OVERRIDES = ("target_ball_speed", "w1_ball_speed", "w2_foot_speed", "w3_valgus", "c_shoulder_rotation",
-             "mesh_intervals", "max_iterations", "max_wall_time")
+             "support_fraction", "mesh_intervals", "max_iterations", "max_wall_time")
 
 
 class PitchOptimizerNode(Node):

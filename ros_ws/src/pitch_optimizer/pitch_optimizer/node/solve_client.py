@@ -23,7 +23,7 @@ from pitch_model.node.spin import spin_in_background
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 OPTIONS = {  # option -> SolveCase request field (0 = the case's default)
     "speed": "target_ball_speed", "w1": "w1_ball_speed", "w2": "w2_foot_speed", "w3": "w3_valgus",
-    "c_shoulder": "c_shoulder_rotation", "mesh": "mesh_intervals", "max_iterations": "max_iterations",
+    "c_shoulder": "c_shoulder_rotation", "support": "support_fraction", "mesh": "mesh_intervals", "max_iterations": "max_iterations",
     "max_wall_time": "max_wall_time",
 }
 
@@ -37,6 +37,8 @@ def add_request_arguments(parser: argparse.ArgumentParser, several_cases: bool =
     parser.add_argument("--speed", type=float, default=0.0, help="target ball speed, m/s")
     for name in ("w1", "w2", "w3", "c_shoulder"):
         parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=float, default=0.0, help=f"cost weight {OPTIONS[name]}")
+    parser.add_argument("--support", type=float, default=0.0,
+                        help="beyond the paper: the feet carry >= 1 body weight over this last share of the motion (0.2: the last fifth)")
     parser.add_argument("--mesh", type=int, default=0, help="mesh intervals")
     parser.add_argument("--max-iterations", type=int, default=0, help="IPOPT iterations per step")
     parser.add_argument("--max-wall-time", type=float, default=0.0, help="s, both steps")

@@ -1,0 +1,80 @@
+"""Beyond the paper: the feet hold the body up over the end of the motion (support_fraction).
+
+Case 1 on 11 intervals, step 2 with and without the condition from one step 1. The vertical
+ground reaction is recomputed from the solution's q and v with the contact law (lead spheres)
+plus the rear-foot constraint force, independently of the NLP's own outputs."""
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from pitch_model.core.contact import sphere_ground_force
+from pitch_model.core.muscles import MuscleSet
+from pitch_optimizer.core.cases import load_cases, resolve
+from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case, support_points
+
+LIMITS = {"mesh_intervals": 11, "max_iterations": 400, "max_wall_time": 300.0}
+
+
+@pytest.fixture(scope="module")
+def held_and_free(pitcher):
+    muscles = MuscleSet.build(pitcher)
+    cache, solvers = TrackingCache(), SolverCache()
+    held, free = [solve_case(pitcher, muscles, resolve(1, {"support_fraction": f}, LIMITS), tolerance=1e-4, cache=cache,
+                             solvers=solvers) for f in (0.2, 0.0)]
+    phases = []
+    continued = solve_case(pitcher, muscles, resolve(1, {"support_fraction": 0.2}, LIMITS), tolerance=1e-4, cache=cache,
+                           solvers=solvers, support_continuation="always", report=lambda p: phases.append(p.phase))
+    return held, free, continued, phases
+
+
+def vertical_ground_reaction(pitcher, solution) -> np.ndarray:
+    """N per mesh point: both lead spheres' vertical forces from q and v, plus the rear foot's."""
+    pm, pd = pitcher.pin_model, pitcher.pin_model.createData()
+    contact = pitcher.pitcher.contact
+    total = solution["lam"][:, 2].copy()
+    for i, (q, v) in enumerate(zip(solution["q"], solution["v"])):
+        pin.forwardKinematics(pm, pd, pitcher.to_pin(q), pitcher.to_pin(v))
+        for frame in ("lead_heel", "lead_toe"):
+            fid = pitcher.frame_ids[frame]
+            centre = pin.updateFramePlacement(pm, pd, fid).translation
+            twist = pin.getFrameVelocity(pm, pd, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            force, _ = sphere_ground_force(centre, twist.linear, twist.angular, contact[f"{frame}_radius"], contact)
+            total[i] += force[2]
+    return total
+
+
+def test_support_points_are_the_mesh_points_of_the_last_share_of_the_motion():
+    assert support_points(0.0, 50) == 0
+    assert support_points(0.2, 50) == 11          # t/tf in {0.80, 0.82, ..., 1.00}
+    assert support_points(0.2, 11) == 3           # 9/11, 10/11, 1
+    assert support_points(1.0, 11) == 12
+
+
+def test_the_feet_carry_the_body_weight_over_the_last_fifth_only_when_asked(held_and_free, pitcher):
+    held, free, _, _ = held_and_free
+    assert held.converged and free.converged, (held.status, free.status)
+    assert free.tracking_reused                   # one step 1: only step 2 differs
+    load = load_cases()["defaults"]["support_load_bw"] * pitcher.body_weight
+    n = support_points(0.2, LIMITS["mesh_intervals"])
+    feet = vertical_ground_reaction(pitcher, held.solution)
+    np.testing.assert_allclose(feet, held.solution["contact"].reshape(-1, 2, 3)[:, :, 2].sum(1)
+                               + held.solution["lam"][:, 2], rtol=1e-6, atol=1e-6)
+    assert feet[-n:].min() >= load * (1 - 1e-3)
+    assert vertical_ground_reaction(pitcher, free.solution)[-n:].min() < load    # the paper's optimum sinks
+    assert held.transcription.lbg.size == free.transcription.lbg.size + n
+
+
+def test_by_continuation_step_2_solves_without_support_then_with_it_from_that_optimum(held_and_free, pitcher):
+    """What the pipeline does when IPOPT finds the supported problem infeasible from step 1
+    (Case 2 at 50 intervals): here forced with support_continuation="always"."""
+    _, free, continued, phases = held_and_free
+    assert continued.converged, continued.status
+    assert phases[0] == "unsupported" and phases[-1] == "supported" and "predictive" not in phases
+    assert continued.predictive.iterations == len(phases) - 2 > free.predictive.iterations   # IPOPT reports iteration 0 too
+    n = support_points(0.2, LIMITS["mesh_intervals"])
+    assert vertical_ground_reaction(pitcher, continued.solution)[-n:].min() >= pitcher.body_weight * (1 - 1e-3)
+
+
+def test_an_unknown_support_continuation_is_refused_before_any_solve(pitcher):
+    with pytest.raises(ValueError, match="support_continuation"):
+        solve_case(pitcher, MuscleSet.build(pitcher), resolve(1, {"support_fraction": 0.2}, LIMITS), support_continuation="never")
