@@ -105,8 +105,8 @@ def main(argv=None):
         return 0
     cap = args.fd_cap * t_ad["wall"]
     # No iteration limit of its own: only the wall-time cap stops it, so a capped ratio is >= fd_cap.
-    fd, t_fd = run("finite differences, limited-memory", model, muscles, args.mesh, cap, args.tolerance, True,
-                   iterations=10 ** 6)
+    fd, t_fd, _ = run("finite differences, limited-memory", model, muscles, args.mesh, cap, args.tolerance, True,
+                      iterations=10 ** 6)
     bound = "" if fd.converged else " (lower bound: the FD run stopped at its cap)"
     print(f"wall-time ratio FD / AD: {t_fd['wall'] / t_ad['wall']:.1f}{bound}")
     per_iteration = (t_fd["wall"] / max(t_fd["iterations"], 1)) / (t_ad["wall"] / max(t_ad["iterations"], 1))

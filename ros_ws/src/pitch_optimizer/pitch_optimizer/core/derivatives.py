@@ -12,8 +12,8 @@ conditions). By the chain rule, with the Lagrangian L = sigma f + lambda^T g,
 so the node function is differentiated once, for one point (its Jacobian and the Hessian of
 mu^T y, mapped over the mesh), and the outer function on its own: the same derivatives CasADi
 would generate from the expanded NLP (tests/test_derivatives.py compares them), built in about
-a second instead of expanding and differentiating the whole NLP (34 s for step 2 at 50
-intervals), and held in about 50 MB instead of 1.9 GB.
+3 s instead of expanding and differentiating the whole NLP (34 s for step 2 at 50 intervals),
+and held in about 50 MB instead of 1.9 GB.
 """
 from __future__ import annotations
 
