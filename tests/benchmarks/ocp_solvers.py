@@ -30,7 +30,8 @@ def stage_sizes() -> tuple[int, int, int]:
     rows = {name: n for name, n, _ in BLOCKS}
     states = rows["q"] + rows["v"] + rows["a"] + rows["act"] + 1
     controls = rows["u"] + rows["e"] + rows["lam"] + rows["gamma"] + rows["a"]
-    return states, controls, rows["q"] + 3 * rows["lam"]
+    path = rows["q"] + 3 * rows["lam"]   # inverse-dynamics residual; rear foot at position, velocity, acceleration
+    return states, controls, path
 
 
 def synthetic_ocp(stages: int, seed: int = 0):

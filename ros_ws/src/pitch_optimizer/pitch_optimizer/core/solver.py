@@ -5,8 +5,9 @@ derivatives are exact, no finite differences. They are assembled from one mesh p
 (core.derivatives), compiled to machine code once per model (core.compiled,
 ``SolverOptions.compiled_derivatives``) or evaluated by CasADi's virtual machine. A
 finite-difference node function stays a black box inside CasADi's own derivatives of the NLP.
-``SolverOptions.hessian_approximation`` chooses IPOPT's Hessian: "exact" (CasADi's) or "limited-memory" (IPOPT's L-BFGS from the exact gradients, as
-Moco's default; no Hessian is built or evaluated, and the only choice with finite differences).
+``SolverOptions.hessian_approximation`` chooses IPOPT's Hessian: "exact" (CasADi's) or
+"limited-memory" (IPOPT's L-BFGS from the exact gradients, as Moco's default; no Hessian is
+built or evaluated, and the only choice with finite differences).
 MUMPS is the linear solver (HSL is not available here). The options are parameters of
 :func:`solve`, not literals.
 
