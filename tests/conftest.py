@@ -1,5 +1,7 @@
 """Shared fixtures. DDS isolation: every test run gets its own random ROS_DOMAIN_ID and keeps
-discovery on localhost, so two runs on one machine (or a team network) never see each other."""
+discovery on localhost, so two runs on one machine (or a team network) never see each other.
+The NLP's derivatives are compiled unoptimised (PITCH_COMPILE_FLAGS, for every node a test starts
+too): the same C in a third of -O1's compilation time, for a machine with an empty compile cache."""
 import os
 import random
 import threading
@@ -7,6 +9,7 @@ import threading
 os.environ["ROS_DOMAIN_ID"] = str(random.Random().randint(1, 100))
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.pop("ROS_STATIC_PEERS", None)
+os.environ["PITCH_COMPILE_FLAGS"] = "-O0 -fPIC -shared"
 
 import pytest  # noqa: E402
 import rclpy  # noqa: E402
@@ -14,12 +17,10 @@ from rclpy.executors import MultiThreadedExecutor  # noqa: E402
 from rclpy.node import Node  # noqa: E402
 
 from rclpy.parameter import Parameter  # noqa: E402
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 
 from pitch_interfaces.msg import PitchTrajectory, UclLoad  # noqa: E402
 from pitch_model.core.model import PitcherModel  # noqa: E402
-from pitch_model.node.describe import call  # noqa: E402
-from pitch_model.node.spin import spin_in_background  # noqa: E402
+from pitch_model.node.ros_common import LATCHED, call, spin_in_background  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -72,9 +73,6 @@ class RosGraph:
             node.destroy_node()
         rclpy.shutdown(context=self.context)
         self.thread.join(timeout=5)
-
-
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
 
 class AnalysisGraph(RosGraph):

@@ -7,6 +7,7 @@ import numpy as np
 from pitch_analysis.core.analysis import analyse, in_process_elbow
 from pitch_analysis.core.trajectory import Trajectory
 from pitch_model.core.actuators import Actuators
+from pitch_model.core.pitcher_identity import PitcherIdentity
 
 CONTACTS = ("lead_heel", "lead_toe", "rear_foot")
 
@@ -34,7 +35,8 @@ def synthetic_trajectory(model, muscles, n: int = 40, duration: float = 0.45, ru
     ball = np.column_stack([np.linspace(-0.5, 1.5, n), np.linspace(-0.3, 0.1, n), np.linspace(1.6, 1.9, n)])
     return Trajectory.from_flat(
         run_id=run_id, converged=converged, solver_status="Solve_Succeeded" if converged else "Maximum_Iterations_Exceeded",
-        objective=1.5, iterations=42, wall_time=3.0, request_yaml="case_id: 1\n", coordinate_names=model.names,
+        objective=1.5, iterations=42, wall_time=3.0, request_yaml="case_id: 1\n",
+        case_yaml="case_id: 1\ntarget_ball_speed: 41.6\n", pitcher=PitcherIdentity.of(model), coordinate_names=model.names,
         time=t, q=q, v=v, a=a, effort=actuators.torques(u), actuator_names=actuators.names, actuator_controls=u,
         muscle_names=muscles.names, excitations=act, activations=act, muscle_forces=forces,
         contact_names=CONTACTS, contact_forces=contact, ball_position=ball, ball_velocity=np.gradient(ball, t, axis=0))
@@ -47,15 +49,9 @@ def synthetic_analysis(model, muscles, **kwargs):
     return tr, analyse(tr, in_process_elbow(model, muscles), peak, model.pitcher.reserve_coordinates)
 
 
-def trajectory_message_of(tr: Trajectory, header=None):
+def trajectory_message_of(tr: Trajectory, stamp_ns: int = 0):
     """The PitchTrajectory the optimizer node would publish for ``tr``."""
-    from std_msgs.msg import Header
+    from pitch_interfaces.msg import PitchTrajectory
+    from pitch_model.node.ros_common import set_fields
 
-    from pitch_optimizer.node.optimizer_node import trajectory_message
-
-    arrays = {"time": tr.time, "q": tr.q, "v": tr.v, "a": tr.a, "actuator_torques": tr.effort,
-              "actuator_names": tr.actuator_names, "u": tr.actuator_controls, "e": tr.excitations,
-              "act": tr.activations, "muscle_forces": tr.muscle_forces, "contact_names": tr.contact_names,
-              "contact_forces": tr.contact_forces, "ball_position": tr.ball_position, "ball_velocity": tr.ball_velocity}
-    return trajectory_message(header or Header(frame_id="world"), tr.run_id, tr.converged, tr.solver_status, tr.objective,
-                              tr.iterations, tr.wall_time, tr.request_yaml, tr.coordinate_names, tr.muscle_names, arrays)
+    return set_fields(PitchTrajectory(), tr.message_fields(stamp_ns))

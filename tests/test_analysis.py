@@ -72,7 +72,7 @@ def test_reserves_in_percent_of_the_peak_joint_torque_with_excursions(pitcher, s
 
 def test_ground_reactions_in_body_weight_and_lead_foot_air_time(pitcher, sample):
     tr, an = sample
-    weight = pitcher.pitcher.body_mass * 9.80665
+    weight = pitcher.body_weight          # the model's BW: body mass x gravity, the ball excluded
     np.testing.assert_allclose(an.grf_percent_bw, 100 * tr.contact_forces / weight)
     # The synthetic lead foot lands at 80 % of the motion: in the air about 80 % of the time.
     assert an.lead_foot_air_share == pytest.approx(80.0, abs=100.0 / tr.n_samples + 1)
@@ -135,5 +135,5 @@ def test_a_trajectory_of_another_model_is_refused(pitcher, muscles):
 def test_elbow_series_fields_are_what_the_model_gives(pitcher, muscles, sample):
     tr, _ = sample
     series = in_process_elbow(pitcher, muscles)(tr)
-    assert isinstance(series, ElbowSeries) and series.body_mass == pitcher.pitcher.body_mass
+    assert isinstance(series, ElbowSeries) and series.body_weight == pitcher.body_weight
     assert series.joint_compression.shape == (tr.n_samples,)

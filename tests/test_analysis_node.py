@@ -1,5 +1,7 @@
 """The pitch_analysis node over real DDS: trajectories in on /pitch/trajectory, elbow loads out
-on /pitch/ucl_load, computed through the model node's services; bad input."""
+on /pitch/ucl_load, computed through the model node's services; bad input, another pitcher."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -7,6 +9,7 @@ from conftest import AnalysisGraph, analysis_node
 from pitch_analysis.core.analysis import analyse, in_process_elbow
 from pitch_analysis.core.trajectory import Trajectory
 from pitch_model.core.muscles import MuscleSet
+from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.node.model_node import PitchModelNode
 from pitch_samples import synthetic_trajectory, trajectory_message_of
 
@@ -54,3 +57,13 @@ def test_a_non_converged_solve_is_analysed_and_marked(graph, pitcher, muscles):
     result = graph.analyse(trajectory_message_of(synthetic_trajectory(pitcher, muscles, run_id="node-nc", converged=False)))
     assert result.valid and not result.converged
     assert result.message.startswith("NOT CONVERGED (Maximum_Iterations_Exceeded)")
+
+
+@pytest.mark.parametrize("change", [{"height": 1.80, "body_mass": 85.0}, {"data_digest": "0" * 64}])
+def test_a_trajectory_of_another_pitcher_is_refused_naming_both_and_the_node_keeps_serving(graph, pitcher, muscles, change):
+    tr = synthetic_trajectory(pitcher, muscles, run_id="node-other-pitcher")
+    other = dataclasses.replace(tr.pitcher, **change)
+    result = graph.analyse(trajectory_message_of(dataclasses.replace(tr, pitcher=other)))
+    assert not result.valid and "not the model node's" in result.message
+    assert str(other) in result.message and str(PitcherIdentity.of(pitcher)) in result.message
+    assert graph.analyse(trajectory_message_of(synthetic_trajectory(pitcher, muscles, run_id="node-same-pitcher"))).valid

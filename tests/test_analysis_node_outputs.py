@@ -3,9 +3,12 @@
 import json
 
 import pytest
+import yaml
 
 from conftest import AnalysisGraph, analysis_node
+from pitch_analysis.core.recording import read_trajectory
 from pitch_model.core.muscles import MuscleSet
+from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.node.model_node import PitchModelNode
 from pitch_samples import synthetic_trajectory, trajectory_message_of
 
@@ -24,8 +27,9 @@ def test_without_a_model_node_the_result_says_so(pitcher, muscles):
         g.close()
 
 
-def test_outputs_make_a_complete_run_directory_and_latest_points_at_it(pitcher, muscles, tmp_path):
-    g = AnalysisGraph(lambda context: PitchModelNode(context=context), analysis_node(output_root=str(tmp_path)))
+def test_outputs_make_a_complete_run_directory_and_latest_points_at_it(pitcher, muscles, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path.parent)   # a relative output_root: every output names the absolute directory
+    g = AnalysisGraph(lambda context: PitchModelNode(context=context), analysis_node(output_root=tmp_path.name))
     try:
         first = g.analyse(trajectory_message_of(synthetic_trajectory(pitcher, muscles, run_id="node-out")))
         again = g.analyse(trajectory_message_of(synthetic_trajectory(pitcher, muscles, run_id="node-out")))
@@ -36,6 +40,10 @@ def test_outputs_make_a_complete_run_directory_and_latest_points_at_it(pitcher, 
     directory = tmp_path / "node-out"
     summary = json.loads((directory / "summary.json").read_text())
     assert summary["run_id"] == "node-out" and summary["solver"]["converged"] is True
+    assert summary["output_directory"] == first.output_directory
+    assert summary["pitcher"] == PitcherIdentity.of(pitcher).fields()
+    assert summary["case"] == yaml.safe_load(synthetic_trajectory(pitcher, muscles).case_yaml) and summary["request"]["case_id"] == 1
+    assert read_trajectory(directory / summary["files"]["recording"]).pitcher == PitcherIdentity.of(pitcher)
     assert summary["analysis"]["peak_ucl_load"] == pytest.approx(first.peak_ucl_load)
     assert len(summary["analysis"]["table_2"]) == 15
     files = summary["files"]

@@ -1,6 +1,6 @@
 """The Case 1 benchmark runs through, both derivative modes and every ratio printed (on 5
-intervals: its figures are measured at 50, README "Benchmarks"; an unpacking error in its
-finite-difference branch once went unnoticed because only --fd-cap 0 had been run)."""
+intervals, the finite-difference run capped at half the exact one's time: its figures are
+measured at 50, docs/benchmarks.md)."""
 import pathlib
 import subprocess
 import sys
@@ -9,7 +9,7 @@ BENCHMARK = pathlib.Path(__file__).parent / "benchmarks" / "solve_case.py"
 
 
 def test_the_solve_case_benchmark_prints_both_runs_and_their_ratios():
-    out = subprocess.run([sys.executable, str(BENCHMARK), "--mesh", "5", "--fd-cap", "2", "--tolerance", "1e-4"],
+    out = subprocess.run([sys.executable, str(BENCHMARK), "--mesh", "5", "--fd-cap", "0.5", "--tolerance", "1e-4"],
                          capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     lines = out.stdout.splitlines()

@@ -14,8 +14,11 @@ import pytest
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.compiled import compiled, default_cache_directory
 from pitch_optimizer.core.derivatives import NlpDerivatives, uncompiled
+from pitch_optimizer.core.cases import resolve
+from pitch_optimizer.core.pipeline import case_values
+from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.reference import default_reference
-from pitch_optimizer.core.transcription import Goal, Transcription, Weights
+from pitch_optimizer.core.transcription import Transcription
 
 
 def _reference_derivatives(tr, x, lam_f, lam_g):
@@ -27,18 +30,20 @@ def _reference_derivatives(tr, x, lam_f, lam_g):
     return [np.array(ca.densify(v)) for v in function(x, tr.parameter_values)]
 
 
-def _goals(pitcher):
-    reference = default_reference(pitcher)
-    time = np.linspace(0.0, reference.time[-1], 50)
-    return [Goal(kind="predictive", target_ball_speed=41.6, w3_valgus=1.0, valgus_reference=30.0),   # Eq. (3)
-            Goal(kind="tracking", reference_time=time, reference_q=reference.at(time)[0])]
+MESH = 3
+
+
+def _problems(pitcher):
+    """Case 3's steps (Eq. (3): the valgus term; effort weights 1 and 0.001)."""
+    spec = resolve(3, {}, {"mesh_intervals": 5, "max_iterations": 10, "max_wall_time": 10.0})   # values only
+    values = {**case_values(spec, default_reference(pitcher)), "valgus_reference": 30.0}
+    return [declare("predictive", values), declare("tracking", values)]
 
 
 @pytest.mark.parametrize("goal_index", [0, 1], ids=["predictive-eq3", "tracking"])
 def test_structured_derivatives_equal_casadis_of_the_expanded_nlp(pitcher, goal_index):
     muscles = MuscleSet.build(pitcher)
-    weights = Weights(np.linspace(1e-3, 1.0, 34), np.full(15, 2e-3))
-    tr = Transcription(pitcher, muscles, weights, _goals(pitcher)[goal_index], 5)
+    tr = Transcription(pitcher, muscles, _problems(pitcher)[goal_index], MESH)
     rng = np.random.default_rng(goal_index)
     x = tr.static_guess(0.7) + 0.1 * rng.standard_normal(tr.x.shape[0])
     lam_g = rng.standard_normal(tr.nlp["g"].shape[0])
@@ -99,19 +104,18 @@ def test_a_killed_compilation_leaves_no_library_and_the_next_one_compiles(tmp_pa
 
 def test_uncompiled_names_the_point_functions_a_directory_lacks(pitcher, tmp_path):
     muscles = MuscleSet.build(pitcher)
-    assert uncompiled(pitcher, muscles, tmp_path) == ["point_y", "point_jac", "point_hess", "point_vjp"]
-    tr = Transcription(pitcher, muscles, Weights(np.full(34, 1e-3), np.full(15, 1e-3)), _goals(pitcher)[0], 5)
-    NlpDerivatives(tr, default_cache_directory())          # compiles what the cache lacks
-    assert uncompiled(pitcher, muscles, default_cache_directory()) == []
+    problem = _problems(pitcher)[0]
+    assert uncompiled(pitcher, muscles, tmp_path, problem.outputs) == ["point_y", "point_jac", "point_hess", "point_vjp"]
+    NlpDerivatives(Transcription(pitcher, muscles, problem, MESH), default_cache_directory())   # compiles what it lacks
+    assert uncompiled(pitcher, muscles, default_cache_directory(), problem.outputs) == []
 
 
 def test_the_finite_difference_nlp_keeps_its_node_a_black_box(pitcher):
     """The benchmark's finite-difference problem (tests/benchmarks/solve_case.py) must differentiate
     the node numerically: its Jacobian is close to the exact one, but not equal to it."""
     muscles = MuscleSet.build(pitcher)
-    weights = Weights(np.full(34, 1e-3), np.full(15, 1e-3))
-    goal = _goals(pitcher)[0]
-    exact, numeric = (Transcription(pitcher, muscles, weights, goal, 5, fd) for fd in (False, True))
+    problem = _problems(pitcher)[0]
+    exact, numeric = (Transcription(pitcher, muscles, problem, MESH, fd) for fd in (False, True))
     x = exact.static_guess(0.7) + 0.05 * np.random.default_rng(3).standard_normal(exact.x.shape[0])
     jac = [np.array(ca.densify(ca.Function("j", [tr.x, tr.p], [ca.jacobian(tr.nlp["g"], tr.x)])(x, tr.parameter_values)))
            for tr in (exact, numeric)]

@@ -42,6 +42,8 @@ def texts(fig) -> list[str]:
 
 def summary_of(a, converged=True):
     return {"run_id": a.run_id, "request": {"case_id": 1, "mesh_intervals": 50},
+            "case": {"case_id": 1, "target_ball_speed": 41.6, "mesh_intervals": 50, "constants": {"c_other": 0.01}},
+            "pitcher": {"height": 1.905, "body_mass": 97.5, "data_digest": "ab" * 32},
             "solver": {"status": a.solver_status, "converged": converged, "iterations": 42, "wall_time": 3.04},
             "analysis": a.summary()}
 
@@ -132,6 +134,8 @@ def test_report_holds_the_headline_numbers_and_links_existing_figures(tmp_path, 
     text = write_report(tmp_path, summary_of(a), paths).read_text(encoding="utf-8")
     s = a.summary()
     for expected in (f"# Run {a.run_id}", "case_id: 1, mesh_intervals: 50", "42 iterations, 3.0 s",
+                     "Case solved: case_id: 1, target_ball_speed: 41.6, mesh_intervals: 50\n",
+                     f"Pitcher: 1.905 m, 97.5 kg, data {'ab' * 6}",
                      f"{s['ball_speed_release']:.1f} m/s ({s['ball_speed_release'] / MPH:.1f} mph)",
                      f"{s['motion_duration']:.3f} s",
                      f"{s['peak_ucl_load']:.1f} N·m at {s['peak_ucl_progress']:.1f} % throw progress",
@@ -187,9 +191,8 @@ def test_unwritable_directory_leaves_no_file_under_the_final_name(tmp_path, case
 
 def test_a_study_puts_every_run_on_one_ucl_figure(tmp_path):
     """Two run directories (optimizer-style solution.npz + summary.json) -> one figure set."""
+    import dataclasses
     import json
-
-    import numpy as np
 
     from pitch_analysis.core.study import load_study, main
     from pitch_model.core.model import PitcherModel
@@ -203,19 +206,19 @@ def test_a_study_puts_every_run_on_one_ucl_figure(tmp_path):
         tr = synthetic_trajectory(model, muscles, run_id=f"run-case{case}", converged=converged)
         directory = tmp_path / tr.run_id
         directory.mkdir()
-        summary = {"converged": converged, "status": tr.solver_status, "iterations": 1, "wall_time": 1.0,
-                   "objective": 1.0, "request": f"case_id: {case}\n"}
-        np.savez(directory / "solution.npz", summary=json.dumps(summary), time=tr.time, q=tr.q, v=tr.v, a=tr.a,
-                 actuator_torques=tr.effort, actuator_names=np.array(tr.actuator_names), u=tr.actuator_controls,
-                 e=tr.excitations, act=tr.activations, muscle_forces=tr.muscle_forces,
-                 contact_names=np.array(tr.contact_names), contact_forces=tr.contact_forces,
-                 ball_position=tr.ball_position, ball_velocity=tr.ball_velocity)
+        tr.save(directory / "solution.npz")
         (directory / "summary.json").write_text(json.dumps({"request": {"case_id": case},
                                                             "analysis": {"ball_speed_release": 41.6}}))
         runs.append(str(directory))
-    analyses = load_study(runs, model, muscles)
+    analyses = load_study(runs)          # each run's pitcher from its record
     assert list(analyses) == ["Case 1 at 41.6 m/s", "Case 3 at 41.6 m/s"]
     assert [a.converged for a in analyses.values()] == [True, False]
+    other = tmp_path / "other-pitcher"
+    other.mkdir()
+    tr = synthetic_trajectory(model, muscles, run_id=other.name)
+    dataclasses.replace(tr, pitcher=dataclasses.replace(tr.pitcher, data_digest="0" * 64)).save(other / "solution.npz")
+    with pytest.raises(ValueError, match="not a pitcher of the installed data files"):
+        load_study([*runs, str(other)])
     main([*runs, "--output", str(tmp_path / "study")])
     assert sorted(p.name for p in (tmp_path / "study" / "figures").glob("*.png")) == [
         "ground_reaction.png", "muscle_forces.png", "reserve_actuators.png", "ucl_load.png"]

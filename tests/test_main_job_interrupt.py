@@ -1,11 +1,10 @@
-"""Ctrl-C in the middle of a solve: the main job stops IPOPT at its next iteration, exits with
-130, and keeps the interrupted solve on disk marked not converged (never a complete run
-directory). The signal is delivered to a worker thread, as the kernel may do with a terminal's
-Ctrl-C: the main thread, waiting for the service answer, must still notice it."""
-import ctypes
+"""Stopping the main job mid-solve. Ctrl-C (SIGINT to the terminal's foreground process group):
+the optimizer stops IPOPT at its next iteration, the job exits with 130 and keeps the
+interrupted solve on disk marked not converged (never a complete run directory). A killed
+job (SIGKILL, no clean-up of its own) leaves no node process running either."""
 import json
 import os
-import platform
+import pathlib
 import queue
 import signal
 import subprocess
@@ -14,50 +13,102 @@ import threading
 import time
 
 import numpy as np
-import pytest
 
-TGKILL = {"x86_64": 234, "aarch64": 131}.get(platform.machine())
-
-
-def worker_thread(pid: int) -> int:
-    """A Python worker thread of ``pid`` that does not block SIGINT."""
-    for tid in sorted(int(t) for t in os.listdir(f"/proc/{pid}/task")):
-        status = open(f"/proc/{pid}/task/{tid}/status").read()
-        blocked = int(next(line.split()[1] for line in status.splitlines() if line.startswith("SigBlk:")), 16)
-        same_name = open(f"/proc/{pid}/task/{tid}/comm").read() == open(f"/proc/{pid}/comm").read()
-        if tid != pid and same_name and not blocked & (1 << (signal.SIGINT - 1)):
-            return tid
-    raise AssertionError("no worker thread to deliver the signal to")
+MAIN_JOB = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "main_job.py"
 
 
-@pytest.mark.skipif(TGKILL is None, reason="tgkill syscall number unknown on this architecture")
-def test_ctrl_c_mid_solve_stops_the_main_job_within_seconds(tmp_path):
+def start_job(tmp_path) -> tuple[subprocess.Popen, queue.Queue]:
+    """The main job in a session of its own (as a terminal runs a command), and its output lines."""
     env = dict(os.environ, PITCH_OUTPUT_ROOT=str(tmp_path))
-    job = subprocess.Popen([sys.executable, "-m", "pitch_analysis.node.pipeline", "--case", "1", "--mesh", "10"],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+    job = subprocess.Popen([sys.executable, str(MAIN_JOB), "--case", "1", "--mesh", "10"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, start_new_session=True)
     lines = queue.Queue()
     threading.Thread(target=lambda: [lines.put(line) for line in job.stdout], daemon=True).start()
-    try:
-        deadline = time.time() + 120
-        while time.time() < deadline:
+    return job, lines
+
+
+def wait_for(lines: queue.Queue, text: str, timeout: float) -> None:
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        try:
+            if text in lines.get(timeout=1.0):
+                return
+        except queue.Empty:
+            pass
+    raise AssertionError(f"the job never printed {text!r}")
+
+
+def descendants(pid: int) -> set[int]:
+    """Every process below ``pid`` (by parent pid, from /proc)."""
+    parents = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
             try:
-                if "iteration    25" in lines.get(timeout=1.0):   # well into step 1
-                    break
-            except queue.Empty:
-                pass
-        else:
-            raise AssertionError("the solve never reported its 25th iteration")
-        assert ctypes.CDLL(None, use_errno=True).syscall(TGKILL, job.pid, worker_thread(job.pid), signal.SIGINT) == 0
+                stat = open(f"/proc/{entry}/stat").read()
+            except OSError:
+                continue
+            parents[int(entry)] = int(stat.rsplit(")", 1)[1].split()[1])
+    found, frontier = set(), {pid}
+    while frontier:
+        frontier = {child for child, parent in parents.items() if parent in frontier} - found
+        found |= frontier
+    return found
+
+
+def alive(pids: set[int]) -> set[int]:
+    """The ``pids`` still running (a zombie has ended)."""
+    running = set()
+    for pid in pids:
+        try:
+            state = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            continue
+        if state != "Z":
+            running.add(pid)
+    return running
+
+
+def wait_until_gone(pids: set[int], timeout: float) -> set[int]:
+    deadline = time.time() + timeout
+    while alive(pids) and time.time() < deadline:
+        time.sleep(0.2)
+    return alive(pids)
+
+
+def test_ctrl_c_mid_solve_stops_the_main_job_within_seconds(tmp_path):
+    job, lines = start_job(tmp_path)
+    try:
+        wait_for(lines, "iteration    25", timeout=180)   # well into step 1
+        processes = descendants(job.pid)
+        assert len(processes) >= 4   # the three nodes and the solve client
+        os.killpg(job.pid, signal.SIGINT)
         start = time.time()
         job.wait(timeout=60)
         stopped_after = time.time() - start
     finally:
         if job.poll() is None:
-            job.kill()
+            os.killpg(job.pid, signal.SIGKILL)
     assert job.returncode == 130
     assert stopped_after < 15.0
+    assert wait_until_gone(processes, timeout=5.0) == set()
     runs = [d for d in tmp_path.iterdir() if d.is_dir()]
     assert len(runs) == 1 and not (runs[0] / "summary.json").exists()
     with np.load(runs[0] / "solution.npz") as saved:
         summary = json.loads(str(saved["summary"]))
-    assert not summary["converged"] and summary["status"]
+    assert not summary["converged"] and summary["solver_status"]
+
+
+def test_a_killed_main_job_leaves_no_node_running(tmp_path):
+    job, lines = start_job(tmp_path)
+    processes = set()
+    try:
+        wait_for(lines, "iteration     0", timeout=180)   # the optimizer is solving
+        processes = descendants(job.pid)
+        assert len(processes) >= 4
+        job.kill()
+        job.wait(timeout=10)
+        assert wait_until_gone(processes, timeout=20.0) == set()
+    finally:
+        job.kill()
+        for pid in alive(processes):   # a failed test leaves nothing behind either
+            os.kill(pid, signal.SIGKILL)

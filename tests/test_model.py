@@ -93,9 +93,20 @@ def test_world_frame_is_rep103_and_glove_side_faces_home_plate(pitcher):
     assert pitcher.frame_position(data, q, "head_vertex")[2] > 1.5  # Z up
     # At peak knee height a right-hander's glove side (left hip) is closer to home plate (+X).
     assert pitcher.frame_position(data, q, "hip_l")[0] > pitcher.frame_position(data, q, "hip_r")[0]
-    # Gravity: the pelvis's vertical translation carries the whole weight.
+    # Gravity: the pelvis's vertical translation carries the whole weight, ball included.
     tau = pin.rnea(pitcher.pin_model, data.pin_data, pitcher.to_pin(q), np.zeros(34), np.zeros(34))
-    assert pitcher.from_pin(tau)[pitcher.names.index("pelvis_ty")] == pytest.approx(pitcher.total_mass * 9.80665)
+    assert pitcher.from_pin(tau)[pitcher.names.index("pelvis_ty")] == pytest.approx(pitcher.total_mass * pitcher.pitcher.gravity)
+
+
+def test_gravity_and_body_weight_come_from_the_data_file(pitcher):
+    spec = load_spec()
+    assert np.array_equal(pitcher.pin_model.gravity.linear, [0.0, 0.0, -spec["gravity"]])
+    # BW is the athlete's: body mass times gravity, the ball excluded (Attias et al. Fig. E3 prints
+    # "97.5 kg = 956.2 N"; with the ball it would be 957.6 N).
+    assert pitcher.body_weight == pytest.approx(956.2, abs=0.1)
+    assert pitcher.body_weight == pytest.approx(spec["pitcher"]["body_mass"] * spec["gravity"], rel=1e-15)
+    other = PitcherModel.build(height=1.80, body_mass=85.0)
+    assert other.body_weight == pytest.approx(85.0 * spec["gravity"], rel=1e-15)
 
 
 @pytest.mark.parametrize(

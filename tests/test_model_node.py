@@ -11,6 +11,7 @@ import pytest
 from conftest import RosGraph
 from pitch_interfaces.srv import ForwardKinematics, GetModel, InverseDynamics
 from pitch_model.core.dynamics import forward_kinematics, inverse_dynamics
+from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.node.model_node import PitchModelNode, as_float64
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -35,6 +36,7 @@ def test_get_model_describes_a_loadable_34_dof_pitcher(graph, pitcher):
     assert list(answer.coordinate_names) == list(pitcher.names)
     assert np.allclose(answer.initial_pose, pitcher.initial_pose)
     assert answer.height == pytest.approx(1.905) and answer.body_mass == pytest.approx(97.5)
+    assert PitcherIdentity.from_fields(answer) == PitcherIdentity.of(pitcher)   # the identity travels with it
     assert "elbow_r" in answer.reaction_joints and "ball" in answer.frame_names
     assert pin.buildModelFromXML(answer.urdf).nq == 34
 

@@ -57,23 +57,36 @@ def test_moment_arms_are_minus_the_length_gradient(pitcher, muscles):
         dq[j] = h
         numeric = -(muscles.lengths(q + dq) - muscles.lengths(q - dq)) / (2 * h)
         assert np.abs(numeric - r[:, :, j]).max() < 1e-9
-    # Symbolically: CasADi's exact derivative of the length polynomials.
+    # Sample by sample: CasADi's exact derivative of the symbolic lengths.
     x = ca.SX.sym("q", 34)
     jac = ca.Function("moment_arms", [x], [-ca.jacobian(muscles.symbolic_lengths(x), x)])
     for i in range(5):
         assert np.abs(np.array(jac(q[i])) - r[i]).max() < 1e-12
 
 
-def test_symbolic_and_numeric_geometry_agree(pitcher, muscles):
+def _polynomial(data: dict, x: np.ndarray) -> np.ndarray:
+    """sum_k c_k prod_j x_j ** e_kj of a muscle_geometry.yaml polynomial at ``x`` [n, vars]."""
+    exponents, coefficients = np.asarray(data["exponents"]), np.asarray(data["coefficients"])
+    return np.prod(x[:, None, :] ** exponents[None], axis=2) @ coefficients
+
+
+def test_geometry_is_the_fitted_polynomials_scaled_to_the_pitcher(pitcher, muscles):
     q = arm_states(pitcher, muscles, 10, 2)
-    x = ca.SX.sym("q", 34)
-    fn = ca.Function("geometry", [x], [muscles.symbolic_lengths(x), muscles.symbolic_pull_directions(x), muscles.symbolic_entry_points(x)])
+    with open(default_data_file().with_name("muscle_geometry.yaml"), encoding="utf-8") as stream:
+        raw = yaml.safe_load(stream)["muscles"]
     L, pull, arms = muscles.lengths(q), muscles.pull_directions(q), muscles.entry_points(q)
-    for i in range(10):
-        Ls, ps, es = fn(q[i])
-        assert np.abs(np.array(Ls).ravel() - L[i]).max() < 1e-12
-        assert np.abs(np.array(ps).T - pull[i]).max() < 1e-12
-        assert np.abs(np.array(es).T - arms[i]).max() < 1e-12
+    columns = {n: k for k, n in enumerate(pitcher.names)}
+    for k, name in enumerate(muscles.names):
+        row = raw[name]
+        x = q[:, [columns[c] for c in row["coordinates"]]]
+        np.testing.assert_allclose(L[:, k], muscles.arm_scale * _polynomial(row["length"], x), rtol=0, atol=1e-12)
+        if row["line_of_action"] is None:
+            assert not pull[:, k].any() and not arms[:, k].any()
+            continue
+        x = q[:, [columns[c] for c in row["line_of_action"]["coordinates"]]]
+        d = _polynomial(row["line_of_action"], x)
+        np.testing.assert_allclose(pull[:, k], d / np.linalg.norm(d, axis=1, keepdims=True), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(arms[:, k], muscles.arm_scale * _polynomial(row["entry_point"], x), rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("group, coordinate, sign", [

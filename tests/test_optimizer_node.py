@@ -1,31 +1,76 @@
-"""The pitch_optimizer node over real DDS: refusals, honest non-converged results, progress,
-transient-local trajectories and the busy answer."""
+"""The pitch_optimizer node over real DDS, beside a real model node: refusals, the pitcher taken
+from the model node, honest non-converged results, progress, transient-local trajectories
+carrying the pitcher and the resolved case, and the busy answer."""
+import pathlib
 import threading
 import time
 
 import pytest
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+import yaml
+from rclpy.parameter import Parameter
 
 from conftest import RosGraph
 from pitch_interfaces.msg import PitchTrajectory, SolveProgress
 from pitch_interfaces.srv import SolveCase
+from pitch_model.core.pitcher_data import default_data_file
+from pitch_model.core.pitcher_identity import PitcherIdentity
+from pitch_model.core.trajectory import Trajectory
+from pitch_model.node.model_node import PitchModelNode
+from pitch_model.node.ros_common import LATCHED
+from pitch_optimizer.core.cases import resolve
+from pitch_optimizer.core.results import DEFAULT_REFERENCE
 from pitch_optimizer.node.optimizer_node import PitchOptimizerNode
 
-TRANSIENT = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+def optimizer(**parameters):
+    overrides = [Parameter(k, value=v) for k, v in parameters.items()]
+    return lambda context: PitchOptimizerNode(context=context, parameter_overrides=overrides)
+
+
+def model_node(**parameters):
+    overrides = [Parameter(k, value=v) for k, v in parameters.items()]
+    return lambda context: PitchModelNode(context=context, parameter_overrides=overrides)
+
+
+# These two start their own graph, before the module's graph exists (one /solve_case on the domain).
+def test_without_the_model_node_a_request_is_refused_at_once(tmp_path):
+    g = RosGraph(optimizer(output_root=str(tmp_path), model_prefix="/no_such_model", service_timeout=1.0))
+    try:
+        answer = g.call(SolveCase, "/solve_case", SolveCase.Request(case_id=1, mesh_intervals=5))
+    finally:
+        g.close()
+    assert not answer.success and "no pitcher" in answer.message and "/no_such_model/get_model" in answer.message
+    assert answer.run_id == "" and not list(tmp_path.iterdir())
+
+
+def test_a_model_node_with_other_data_files_is_refused_naming_both_pitchers(tmp_path):
+    data = tmp_path / "pitcher.yaml"
+    data.write_bytes(default_data_file().read_bytes() + b"\n# another team's copy\n")
+    g = RosGraph(model_node(data_file=str(data)), optimizer(output_root=str(tmp_path / "runs")))
+    try:
+        answer = g.call(SolveCase, "/solve_case", SolveCase.Request(case_id=1, mesh_intervals=5))
+    finally:
+        g.close()
+    theirs, ours = g.nodes[0].identity, PitcherIdentity.of(g.nodes[0].model)
+    assert not answer.success and "is not the one this optimizer builds" in answer.message
+    assert str(theirs) in answer.message and str(ours) in answer.message and theirs != ours
+    assert not (tmp_path / "runs").exists()
 
 
 @pytest.fixture(scope="module")
-def graph(tmp_path_factory):
+def graph(tmp_path_factory, monkeypatch_module):
     root = tmp_path_factory.mktemp("runs")
-    from rclpy.parameter import Parameter
-
-    def make(context):
-        return PitchOptimizerNode(context=context, parameter_overrides=[Parameter("output_root", value=str(root))])
-
-    g = RosGraph(make)
+    monkeypatch_module.chdir(root.parent)    # a relative output_root: the response names the absolute directory
+    g = RosGraph(model_node(), optimizer(output_root=root.name))
     g.root = root
     yield g
     g.close()
+
+
+@pytest.fixture(scope="module")
+def monkeypatch_module():
+    with pytest.MonkeyPatch.context() as patch:
+        yield patch
 
 
 @pytest.mark.parametrize("request_fields, reason", [
@@ -44,6 +89,13 @@ def test_bad_requests_are_refused_at_once(graph, request_fields, reason):
     assert time.perf_counter() - start < 5.0
 
 
+def test_a_missing_reference_file_is_refused_and_nothing_is_solved(graph, tmp_path):
+    missing = tmp_path / "no_such_reference.mot"
+    answer = graph.call(SolveCase, "/solve_case", SolveCase.Request(case_id=1, mesh_intervals=5, reference_file=str(missing)))
+    assert not answer.success and answer.message.startswith("refused: reference_file") and str(missing) in answer.message
+    assert answer.run_id == ""
+
+
 def test_a_solve_stopped_by_its_iteration_limit_is_reported_and_published_as_not_converged(graph):
     progress, trajectories = [], []
     graph.client.create_subscription(SolveProgress, "/pitch/solve_progress", progress.append, 100)
@@ -52,13 +104,15 @@ def test_a_solve_stopped_by_its_iteration_limit_is_reported_and_published_as_not
     assert not answer.success
     assert answer.solver_status.endswith("Maximum_Iterations_Exceeded")
     assert "NOT converged" in answer.message and answer.run_id
-    assert (graph.root / answer.run_id / "solution.npz").exists()
+    assert answer.output_directory == str(graph.root / answer.run_id) and pathlib.Path(answer.output_directory).is_absolute()
+    saved = Trajectory.load(graph.root / answer.run_id / "solution.npz")
+    assert saved.run_id == answer.run_id and not saved.converged
     deadline = time.time() + 10
     while len(progress) < 4 and time.time() < deadline:
         time.sleep(0.05)
     assert [p.iteration for p in progress[:4]] == [0, 1, 2, 3] and all(p.run_id == answer.run_id for p in progress)
     # A subscriber that arrives after the solve still gets it (transient local), marked.
-    late = graph.client.create_subscription(PitchTrajectory, "/pitch/trajectory", trajectories.append, TRANSIENT)
+    late = graph.client.create_subscription(PitchTrajectory, "/pitch/trajectory", trajectories.append, LATCHED)
     deadline = time.time() + 10
     while not trajectories and time.time() < deadline:
         time.sleep(0.05)
@@ -66,6 +120,13 @@ def test_a_solve_stopped_by_its_iteration_limit_is_reported_and_published_as_not
     msg = trajectories[-1]
     assert len(msg.joints.points) == 6 and len(msg.joints.joint_names) == 34
     assert len(msg.muscle_forces) == 6 * 15 and len(msg.contact_forces) == 6 * 3 * 3
+    # The pitcher is the model node's; the resolved case and its reference travel with the pitch.
+    assert PitcherIdentity.from_fields(msg.pitcher) == graph.nodes[0].identity
+    case = yaml.safe_load(msg.case_yaml)
+    spec = resolve(1, {}, {"mesh_intervals": 5, "max_iterations": 3, "max_wall_time": 60.0})
+    assert case["target_ball_speed"] == spec.target_ball_speed and case["mesh_intervals"] == 5
+    assert case["reference"] == DEFAULT_REFERENCE and yaml.safe_load(msg.request_yaml)["reference_file"] == ""
+    assert Trajectory.from_message(msg).case_yaml == saved.case_yaml
     graph.client.destroy_subscription(late)
 
 

@@ -298,7 +298,8 @@ def test_write_failing_midway_leaves_no_file_under_the_final_name(pitch, tmp_pat
     ucl_load = np.array([*analysis.ucl_load[:-1], Failing()], dtype=object)
     with pytest.raises(error):
         write_recording(tmp_path / "recording", trajectory, dataclasses.replace(analysis, ucl_load=ucl_load), START_NS)
-    assert seen_partial == ["recording_0.mcap"]         # it failed with the file open, under a partial name
+    # it failed with the file open, under a partial name inside the partial bag directory
+    assert len(seen_partial) == 1 and seen_partial[0].startswith(".recording_0.mcap.") and seen_partial[0].endswith(".partial")
     assert list(tmp_path.iterdir()) == []
 
 

@@ -1,6 +1,6 @@
-"""The tracking reference (pitch_optimizer.core.reference): its data file, its interpolation, the
-physics of the default fastball checked with the model's forward kinematics, and reading users'
-.mot/.csv files."""
+"""The tracking reference: its data file and the default fastball (pitch_optimizer.core.reference)
+checked with the model's forward kinematics, its interpolation (reference_motion, interpolation), and
+reading users' .mot/.csv files (motion_files)."""
 import dataclasses
 import math
 
@@ -8,19 +8,10 @@ import numpy as np
 import pytest
 
 from pitch_model.core.dynamics import forward_kinematics
-from pitch_optimizer.core.reference import (
-    DEFAULT_NAME_MAP,
-    EVENTS,
-    TRANSLATIONS,
-    ReferenceMotion,
-    ReferenceWarning,
-    default_reference,
-    load_reference,
-    load_spec,
-    segment_angles,
-    write_csv,
-    write_mot,
-)
+from pitch_optimizer.core.inverse_kinematics import KeyframeSolver
+from pitch_optimizer.core.motion_files import DEFAULT_NAME_MAP, ReferenceWarning, load_reference, write_csv, write_mot
+from pitch_optimizer.core.reference import EVENTS, default_reference, load_spec, segment_angles
+from pitch_optimizer.core.reference_motion import TRANSLATIONS, ReferenceMotion
 
 DEG = math.pi / 180.0
 
@@ -214,6 +205,32 @@ def test_other_pitcher(pitcher):
     q, _, _ = ref.at(np.linspace(0.0, ref.end, 301))
     p, _, _ = _fk(other, q, ["rear_foot"])
     assert np.abs(p[:, 0] - other.rear_foot_anchor).max() < 0.02
+
+
+# -- inverse kinematics on its own -------------------------------------------------------------
+def test_inverse_kinematics_meets_the_frames_of_a_known_pose(pitcher, reference):
+    """Joint centres and segment orientations of a pose (the default reference at MER) are met from
+    the initial pose, within the bounds; only a weak pull toward the start acts on the coordinates."""
+    pose = reference.at(reference.events["mer"])[0]
+    points = ["rear_foot", "lead_heel", "lead_toe", "knee_r", "knee_l", "head_vertex", "shoulder_r", "elbow_r",
+              "wrist_r", "shoulder_l", "elbow_l", "wrist_l"]
+    segments = ["pelvis", "upper_torso", "humerus_r", "radius_r", "hand_r", "humerus_l", "radius_l", "hand_l"]
+    p, R, _ = _fk(pitcher, pose, points + segments)
+    problem = {
+        "coordinates": [(i, x, 1e-3) for i, x in enumerate(pitcher.initial_pose)],
+        "segments": [(name, R[0, len(points) + k], (1.0 / DEG,) * 3) for k, name in enumerate(segments)],
+        "points": [("equal", name, axis, p[0, k, axis], 1.0 / 0.001) for k, name in enumerate(points) for axis in range(3)],
+    }
+    solver = KeyframeSolver(pitcher, np.asarray(pitcher.lower), np.asarray(pitcher.upper))
+    q, cost = solver.solve(pitcher.initial_pose, problem)
+    assert np.all(q >= pitcher.lower) and np.all(q <= pitcher.upper)
+    p_ik, R_ik, _ = _fk(pitcher, q, points + segments)
+    assert np.abs(p_ik[0, :len(points)] - p[0, :len(points)]).max() < 1e-3
+    for k in range(len(segments)):
+        turn = R[0, len(points) + k].T @ R_ik[0, len(points) + k]
+        assert math.acos(min(1.0, (np.trace(turn) - 1.0) / 2.0)) < 0.1 * DEG, segments[k]
+    r, _ = solver.residuals(q, problem)
+    assert cost == pytest.approx(float(r @ r))
 
 
 # -- ReferenceMotion -------------------------------------------------------------------------

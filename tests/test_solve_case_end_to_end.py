@@ -23,7 +23,9 @@ from pitch_interfaces.msg import PitchTrajectory, UclLoad
 from pitch_interfaces.srv import SolveCase
 from pitch_model.core.dynamics import forward_kinematics
 from pitch_model.core.muscles import MuscleSet
+from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.node.model_node import PitchModelNode
+from pitch_optimizer.core.results import DEFAULT_REFERENCE
 from pitch_optimizer.node.optimizer_node import PitchOptimizerNode
 from pitch_optimizer.node.solve_client import report, solve
 
@@ -169,6 +171,12 @@ def test_the_analysis_of_the_solve_is_a_complete_run_directory(solved):
     assert summary["solver"] == {"status": "Solve_Succeeded", "converged": True, "iterations": answer.iterations,
                                  "wall_time": pytest.approx(answer.wall_time), "objective": pytest.approx(answer.objective)}
     assert summary["request"]["case_id"] == 1 and summary["request"]["mesh_intervals"] == MESH
+    # The resolved case, the pitcher and the absolute directory, beside the raw request.
+    assert summary["case"]["case_id"] == 1 and summary["case"]["mesh_intervals"] == MESH
+    assert summary["case"]["target_ball_speed"] == pytest.approx(answer.achieved_ball_speed, abs=1e-3)
+    assert summary["case"]["reference"] == DEFAULT_REFERENCE
+    assert summary["pitcher"] == PitcherIdentity.from_fields(msg.pitcher).fields()
+    assert summary["output_directory"] == answer.output_directory
     assert summary["analysis"]["ball_speed_release"] == pytest.approx(answer.achieved_ball_speed)
     assert summary["analysis"]["peak_ucl_load"] == ucl.peak_ucl_load
     assert (directory / "solution.npz").is_file()  # the optimizer's arrays, in the same directory

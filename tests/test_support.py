@@ -10,7 +10,8 @@ import pytest
 from pitch_model.core.contact import sphere_ground_force
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.cases import load_cases, resolve
-from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case, support_points
+from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
+from pitch_optimizer.core.terms import support_points
 
 LIMITS = {"mesh_intervals": 11, "max_iterations": 400, "max_wall_time": 300.0}
 
@@ -23,7 +24,8 @@ def held_and_free(pitcher):
                              solvers=solvers) for f in (0.2, 0.0)]
     phases = []
     continued = solve_case(pitcher, muscles, resolve(1, {"support_fraction": 0.2}, LIMITS), tolerance=1e-4, cache=cache,
-                           solvers=solvers, support_continuation="always", report=lambda p: phases.append(p.phase))
+                           solvers=solvers, support_continuation="always",
+                           report=lambda p: phases.append((p.phase, p.iteration)))
     return held, free, continued, phases
 
 
@@ -67,10 +69,17 @@ def test_the_feet_carry_the_body_weight_over_the_last_fifth_only_when_asked(held
 def test_by_continuation_step_2_solves_without_support_then_with_it_from_that_optimum(held_and_free, pitcher):
     """What the pipeline does when IPOPT finds the supported problem infeasible from step 1
     (Case 2 at 50 intervals): here forced with support_continuation="always"."""
-    _, free, continued, phases = held_and_free
+    _, _, continued, phases = held_and_free
     assert continued.converged, continued.status
-    assert phases[0] == "unsupported" and phases[-1] == "supported" and "predictive" not in phases
-    assert continued.predictive.iterations == len(phases) - 2 > free.predictive.iterations   # IPOPT reports iteration 0 too
+    order = [phase for k, (phase, _) in enumerate(phases) if k == 0 or phases[k - 1][0] != phase]
+    assert order == ["unsupported", "supported"]
+    # Each attempt reports its iterations from 0 in turn; the result counts both attempts' (IPOPT's
+    # own count, which may differ from its last report by one where it ends in restoration).
+    last = {}
+    for phase, iteration in phases:
+        assert iteration == last.get(phase, -1) + 1
+        last[phase] = iteration
+    assert abs(continued.predictive.iterations - sum(last.values())) <= len(last)
     n = support_points(0.2, LIMITS["mesh_intervals"])
     assert vertical_ground_reaction(pitcher, continued.solution)[-n:].min() >= pitcher.body_weight * (1 - 1e-3)
 

@@ -9,16 +9,21 @@ from pitch_model.core.actuators import Actuators
 from pitch_model.core.dynamics import forward_kinematics, inverse_dynamics
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.solver import Solver, SolverOptions, blas_threads, set_blas_threads, solve
-from pitch_optimizer.core.transcription import Goal, Transcription, Weights
+from pitch_optimizer.core.cases import resolve
+from pitch_optimizer.core.problem import declare
+from pitch_optimizer.core.transcription import Transcription
+
+LIMITS = {"mesh_intervals": 6, "max_iterations": 300, "max_wall_time": 120.0}
 
 
 @pytest.fixture(scope="module")
 def held_still(pitcher):
-    """Step-1-like tracking of a motionless reference (the initial pose) on a 6-interval mesh."""
+    """Step-1-like tracking of a motionless reference (the initial pose) on a 6-interval mesh,
+    every effort weight 1e-3."""
     muscles = MuscleSet.build(pitcher)
-    weights = Weights(np.full(34, 1e-3), np.full(15, 1e-3))
-    goal = Goal(kind="tracking", reference_time=np.array([0.0, 0.7]), reference_q=np.tile(pitcher.initial_pose, (2, 1)))
-    tr = Transcription(pitcher, muscles, weights, goal, 6)
+    values = {**resolve(1, {"c_shoulder_rotation": 1e-3}, LIMITS).values(), "reference_time": np.array([0.0, 0.7]),
+              "reference_q": np.tile(pitcher.initial_pose, (2, 1)), "reference_duration": 0.7}
+    tr = Transcription(pitcher, muscles, declare("tracking", values), 6)
     reports = []
     result = solve(tr, tr.static_guess(0.7), SolverOptions(max_iterations=300, max_wall_time=120), reports.append, "tracking")
     return tr, result, tr.unpack(result.x), muscles, reports
@@ -109,10 +114,10 @@ def test_one_built_solver_serves_every_target_speed_and_weight_of_a_predictive_n
     solves another exactly as a solver built for it does; the mesh or the valgus term is
     another NLP, which the solver refuses."""
     muscles = MuscleSet.build(pitcher)
-    weights = Weights(np.full(34, 1e-3), np.full(15, 1e-3))
 
-    def predictive(mesh=5, **goal):
-        return Transcription(pitcher, muscles, weights, Goal(kind="predictive", **goal), mesh)
+    def predictive(mesh=5, **request):
+        values = {**resolve(0, request, LIMITS).values(), "valgus_reference": 1.0}
+        return Transcription(pitcher, muscles, declare("predictive", values), mesh)
 
     slow, fast = predictive(target_ball_speed=30.0), predictive(target_ball_speed=35.0, w1_ball_speed=20.0)
     assert slow.signature == fast.signature

@@ -34,3 +34,26 @@ def test_pipeline_messages_exist_with_their_key_fields():
     assert hasattr(PitchTrajectory(), "converged") and hasattr(PitchTrajectory(), "joints")
     assert hasattr(UclLoad(), "ucl_load") and hasattr(UclLoad(), "joint_compression")
     assert hasattr(SolveProgress(), "primal_infeasibility")
+
+
+def test_solve_case_request_carries_the_reference_file():
+    assert SolveCase.Request(reference_file="/data/pitch.mot").reference_file == "/data/pitch.mot"
+
+
+def test_every_launch_file_starts_installed_executables_with_existing_parameter_files():
+    """The stock ROS 2 route (ros2 launch): each Node(package=, executable=) of a launch file is an
+    installed console script of that package, and its config/<package>.yaml exists."""
+    import ast
+
+    launch_files = sorted((ROOT / "ros_ws" / "src").glob("*/launch/*.launch.py"))
+    assert launch_files
+    install = ROOT / "ros_ws" / "install"
+    for path in launch_files:
+        calls = [n for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Call)
+                 and getattr(n.func, "id", None) == "Node"]
+        assert calls, path
+        for call in calls:
+            kw = {k.arg: k.value.value for k in call.keywords if isinstance(k.value, ast.Constant)}
+            package, executable = kw["package"], kw["executable"]
+            assert (install / package / "lib" / package / executable).exists(), (path.name, package, executable)
+            assert (ROOT / "ros_ws" / "src" / package / "config" / f"{package}.yaml").exists()

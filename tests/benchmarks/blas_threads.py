@@ -20,10 +20,11 @@ import numpy as np
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.cases import resolve
-from pitch_optimizer.core.pipeline import case_weights
+from pitch_optimizer.core.pipeline import case_values
+from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.reference import default_reference
 from pitch_optimizer.core.solver import SolverOptions, solve
-from pitch_optimizer.core.transcription import Goal, Transcription
+from pitch_optimizer.core.transcription import Transcription
 
 
 def main(argv=None):
@@ -36,9 +37,7 @@ def main(argv=None):
     muscles = MuscleSet.build(model)
     spec = resolve(1, {}, {"mesh_intervals": args.mesh, "max_iterations": args.iterations, "max_wall_time": 3600.0})
     reference = default_reference(model)
-    t_ref = np.linspace(0.0, reference.time[-1], 200)
-    goal = Goal(kind="tracking", reference_time=t_ref, reference_q=reference.at(t_ref)[0])
-    tracking = Transcription(model, muscles, case_weights(model, muscles, spec), goal, args.mesh)
+    tracking = Transcription(model, muscles, declare("tracking", case_values(spec, reference)), args.mesh)
     guess = tracking.motion_guess(float(reference.time[-1]), *reference.at(np.linspace(0.0, reference.time[-1], args.mesh + 1)))
     cores = os.cpu_count() or 1
     print(f"step 1 (tracking), {args.mesh} intervals, {args.iterations} IPOPT iterations, {cores} cores")

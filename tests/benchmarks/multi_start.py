@@ -1,5 +1,5 @@
 """Benchmark of the solution's robustness: one case solved from several initial guesses, and the
-spread of what it predicts (the problem has local optima: README, Results).
+spread of what it predicts (the problem has local optima: docs/results.md, Local optima).
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/multi_start.py [--case 1]
 [--mesh 50] [--durations 0.6 0.7 0.8] [--output DIR]`. Each start tracks the default reference
@@ -25,7 +25,8 @@ from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.pipeline import solve_case
 from pitch_optimizer.core.reference import default_reference
-from pitch_optimizer.core.results import save_solution, trajectory_arrays
+from pitch_model.core.pitcher_identity import PitcherIdentity
+from pitch_optimizer.core.results import case_yaml, save_solution, trajectory_record
 
 
 def main(argv=None):
@@ -47,7 +48,10 @@ def main(argv=None):
     for duration in args.durations:
         result = solve_case(model, muscles, spec, default_reference(model, duration))
         request = yaml.safe_dump({"case_id": args.case, "mesh_intervals": args.mesh, "reference_duration": duration})
-        directory = save_solution(output / f"start-{duration:g}s", trajectory_arrays(model, muscles, result), result, request)
+        name = f"start-{duration:g}s"
+        record = trajectory_record(model, muscles, result, name, request, case_yaml(spec, f"published-kinematics fastball, {duration:g} s"),
+                                   PitcherIdentity.of(model))
+        directory = save_solution(output / name, record)
         directories.append(directory)
         print(f"start {duration:g} s: {result.status:<26} {result.tracking.iterations:4d} + "
               f"{result.predictive.iterations if result.predictive else 0:4d} iterations, {result.wall_time:6.1f} s, "

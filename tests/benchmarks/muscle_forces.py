@@ -4,7 +4,7 @@ Run: `source scripts/setup_env.sh && python tests/benchmarks/muscle_forces.py`. 
 one run: the numpy path of MuscleSet, the same expressions as one CasADi SX function mapped over
 the samples (virtual machine), and that function compiled to C with gcc (target < 1 ms), serial
 and OpenMP-parallel over the 2 cores. The compiled rows start from CasADi matrices; converting
-numpy arrays to them costs 1.5-3 ms per array in CasADi's Python bindings, shown separately.
+numpy arrays to them in CasADi's Python bindings is timed separately.
 Outputs per sample: 15 lengths, 15 x 34 moment arms (sparse), 15 rigid-tendon forces.
 """
 import os

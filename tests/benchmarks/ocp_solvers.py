@@ -8,9 +8,9 @@ measures the time per iteration of both solvers on a synthetic OCP of the pitchi
 sizes (from ``core.transcription.BLOCKS``: states q, v, a, act and the duration; controls u, e,
 lam, gamma and the next point's a, which the explicit form of the trapezoidal rule needs; path
 constraints the inverse-dynamics residual and the rear foot's three levels). Its stages couple
-as sparsely as the pitching NLP's (sparse linear dynamics plus a nonlinearity per state:
-about 2050 Lagrangian-Hessian nonzeros per stage against the pitching NLP's 1834 per mesh
-point, IPOPT's count at 50 intervals). Exact Hessians, one OpenBLAS thread; prints per solver
+as sparsely as the pitching NLP's (sparse linear dynamics plus a nonlinearity per state; the
+two Lagrangian-Hessian nonzero counts per stage are in docs/benchmarks.md). Exact Hessians, one
+OpenBLAS thread; prints per solver
 ms per iteration, the Hessian's nonzeros per stage, and the ratio.
 """
 from __future__ import annotations

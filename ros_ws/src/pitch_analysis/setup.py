@@ -23,6 +23,5 @@ setup(
     entry_points={"console_scripts": [
         "analysis_node = pitch_analysis.node.analysis_node:main",
         "replay = pitch_analysis.node.replay:main",
-        "pipeline = pitch_analysis.node.pipeline:main",
     ]},
 )

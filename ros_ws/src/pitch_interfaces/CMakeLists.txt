@@ -9,6 +9,7 @@ find_package(geometry_msgs REQUIRED)
 find_package(trajectory_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/PitcherIdentity.msg"
   "msg/PitchTrajectory.msg"
   "msg/SolveProgress.msg"
   "msg/UclLoad.msg"

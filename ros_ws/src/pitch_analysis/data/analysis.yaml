@@ -11,8 +11,6 @@ throw_progress_start: motion_start
 # [attias, Appendix F / Section 3.3, after Hicks et al. 2015, J Biomech Eng 137:020905].
 reserve_excursion_percent: 10.0
 
-# Lead foot "in the air": below the model's ground_contact_threshold_bw (pitch_model's
-# pitcher.yaml, contact), shared with the optimizer's release condition.
-
-# Standard gravity for body weight (BW = m g), m/s^2 [attias, Fig. E3: 97.5 kg = 956.2 N].
-gravity: 9.80665
+# Lead foot "in the air": its vertical ground reaction below the model's
+# ground_contact_threshold_bw (pitch_model's pitcher.yaml, contact), in the model's body weight
+# (pitcher.yaml, gravity); both shared with the optimizer's release condition.

@@ -1,4 +1,5 @@
 # A solved pitch, published on /pitch/trajectory (reliable, transient local).
+# Names, shapes, units and frames: docs/trajectory-record.md.
 # Matrices are row-major float64 arrays [n_samples x n_columns]; the column names are given.
 # Coordinates follow Appendix A of Attias et al. in order and sign; angles in rad, lengths in m.
 # World frame: REP 103, Z up, +X toward home plate.
@@ -10,6 +11,8 @@ float64 objective
 uint32 iterations
 float64 wall_time            # s
 string request_yaml          # the SolveCase request that produced it, as YAML
+string case_yaml             # the resolved case solved (CaseSpec fields and reference), as YAML
+PitcherIdentity pitcher      # the pitcher it was solved for
 
 # time, q (positions), v (velocities), a (accelerations), effort (actuator torques, N m or N)
 trajectory_msgs/JointTrajectory joints

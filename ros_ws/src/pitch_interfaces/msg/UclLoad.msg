@@ -4,7 +4,7 @@ string run_id
 bool valid                   # false: the trajectory was rejected or its outputs failed; see message
 bool converged               # copied from the trajectory: false marks a non-converged solve
 string message
-string output_directory      # the run directory holding summary.json, recordings, figures
+string output_directory      # absolute path of the run directory holding summary.json, recordings, figures
 
 float64[] time               # s
 float64[] throw_progress     # %, 0 = start of the motion (arm cocking), 100 = ball release

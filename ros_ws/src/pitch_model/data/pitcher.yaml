@@ -34,10 +34,21 @@ references:
     Serrancoli G, Falisse A, Dembia C et al. (2019) IEEE TNSRE 27:1424-1433: the smooth
     Hunt-Crossley law of OpenSim's SmoothSphereHalfSpaceForce; parameter values as in the
     gait models of OpenSim Moco's examples (example2DWalking, after Umberger; Falisse et al. 2019).
+  standard_gravity: >-
+    3rd Conference Generale des Poids et Mesures (1901): the standard acceleration of gravity
+    g_n = 980.665 cm/s^2; ISO 80000-3:2019, standard acceleration of free fall.
+  fleisig: >-
+    Fleisig GS, Andrews JR, Dillman CJ, Escamilla RF (1995). Kinetics of baseball pitching with
+    implications about injury mechanisms. Am J Sports Med 23(2):233-239 (forces in % body weight).
 
 pitcher:
   height: 1.905            # m, 6'3"   [attias, Section 2.1]
   body_mass: 97.5          # kg, 215 lb [attias, Section 2.1]
+
+# Gravity: standard acceleration g_n (m/s^2), along -Z of the world frame [standard_gravity].
+# Body weight BW, the unit of ground reactions and support loads, is body_mass x gravity, the
+# ball excluded [attias, Figs. E3-E4: "97.5 kg = 956.2 N of BW"; fleisig].
+gravity: 9.80665
 
 anthropometry:
   reference_stature: 1.741  # m [de_leva]

@@ -7,6 +7,7 @@ references:
     and 2.4, Appendix C.
 
 defaults:
+  formulation: paper             # the declaration in `formulations` below that a case solves
   w1_ball_speed: 15.0            # [attias, Eq. (1)]
   w2_foot_speed: 5.0             # [attias, Eq. (1)]
   w3_valgus: 0.0                 # Eq. (1) has no valgus term; Case 3 sets it [attias, Eq. (3)]
@@ -16,11 +17,10 @@ defaults:
   foot_speed_tolerance: 1.0e-4   # m/s, |v_foot| at release [attias, Eq. (1)]
   duration_bounds: [0.4, 1.0]    # s, peak lead-knee height to release [attias, Section 2]
   elbow_speed_limit: 3000.0      # deg/s, bound on elbow angular speed [issue 4]
-  # The ball must leave toward home plate: its release velocity within this cone about +X.
-  # Eq. (1) constrains the speed only, and without a direction our solves "pitched" the ball
-  # into the ground at 41.6 m/s. The paper locates release by the hand's velocity toward home
-  # plate (+X) [attias, Section 2.2]; the half-angle is our choice, wide enough for any
-  # pitcher's release (a pitch to the plate leaves within a few degrees of horizontal).
+  # The ball leaves toward home plate: its release velocity within this cone about +X. Eq. (1)
+  # constrains the speed only (docs/formulation.md, deviations); the paper locates release by
+  # the hand's velocity toward home plate (+X) [attias, Section 2.2]. The half-angle is our
+  # choice, wide enough for any pitcher's release (a pitch leaves within a few degrees of horizontal).
   release_cone: 10.0             # deg
   # v_foot,maximum of Eq. (1) is not given: we normalize the lead foot's final speed by 1 m/s.
   foot_speed_reference: 1.0      # m/s
@@ -32,14 +32,56 @@ defaults:
   # Beyond the paper, off unless a request asks: over the last support_fraction of the motion
   # (mesh points at normalized time >= 1 - support_fraction) the feet together (rear-foot
   # constraint force plus lead-foot spheres) carry at least support_load_bw body weights
-  # vertically. The paper's problem ends at release and nothing in it keeps the body up: our
-  # Eq. (1) optima sink and, at release, fall (the feet carry about 0.4 BW, README "Realism").
-  # A body whose feet carry less than its weight accelerates downward, so 1 BW is the least
+  # vertically. The paper's problem ends at release and nothing in it keeps the body up
+  # (docs/results.md). A body whose feet carry less than its weight accelerates downward, so 1 BW is the least
   # that stops the fall (Newton's second law, not a measured figure); pitchers' landing legs
   # brace against 0.72 BW of horizontal force on force plates (MacWilliams BA, Choi T, Perezous
   # MK, Chao EY, McFarland EG, Am J Sports Med 26(1):66-71, 1998).
   support_fraction: 0.0
   support_load_bw: 1.0
+
+# Each formulation declares its two steps (Section 2.2): step 1 tracks the reference motion,
+# step 2 predicts. Entries name terms of pitch_optimizer/core/terms.py; string values name a
+# value above (or an NLP parameter the step lists); `when: <value>` leaves the entry out where
+# that value is 0. The constraint rows and the cost follow the order of the lists.
+pinned_rear_foot: &pinned_rear_foot     # implicit dynamics, the rear foot pinned at three levels
+  - inverse_dynamics
+  - rear_foot_position
+  - rear_foot_velocity
+  - rear_foot_acceleration
+  - collocation                         # trapezoidal defects of q, v and the activations
+variable_bounds: &variable_bounds
+  - initial_pose                        # at rest at peak lead-knee height [attias, Appendix A]
+  - rear_foot_pushes
+  - {term: coordinate_speed, coordinate: elbow_flexion_r, limit: elbow_speed_limit}
+effort: &effort {term: effort, weight: c_other, coordinate_weights: {shoulder_rotation_r: c_shoulder_rotation}}
+
+formulations:
+  paper:                                # Eq. (1), Eq. (3) with w3_valgus [attias]
+    tracking:
+      duration: [reference_duration, reference_duration]
+      objectives:
+        - *effort
+        - {term: joint_angle_tracking, time: reference_time, q: reference_q}
+      constraints: [*pinned_rear_foot]
+      bounds: *variable_bounds
+    predictive:
+      duration: duration_bounds
+      parameters: [target_ball_speed, w1_ball_speed, w2_foot_speed, w3_valgus, valgus_reference]
+      objectives:
+        - *effort
+        - {term: ball_speed_error, weight: w1_ball_speed, target: target_ball_speed}
+        - {term: lead_foot_speed, weight: w2_foot_speed, reference: foot_speed_reference}
+        - {term: valgus_load, weight: w3_valgus, reference: valgus_reference, smoothing: valgus_smoothing,
+           when: w3_valgus}
+      constraints:
+        - *pinned_rear_foot
+        - {term: ball_speed, target: target_ball_speed, tolerance: ball_speed_tolerance}
+        - {term: release_direction, cone: release_cone}
+        - lead_foot_planted_at_release
+        - {term: lead_foot_still_at_release, tolerance: foot_speed_tolerance}
+        - {term: support, fraction: support_fraction, least: support_load_bw, when: support_fraction}
+      bounds: *variable_bounds
 
 cases:
   1: {name: "93 mph", target_ball_speed: 41.6}                       # [attias, Section 2.4]

@@ -28,7 +28,7 @@ from typing import Callable
 import numpy as np
 import yaml
 
-from pitch_model.core.pitcher_data import load_spec
+from pitch_model.core.pitcher_data import load_spec, scale_pitcher
 from pitch_model.core.share import package_data_file
 
 from .trajectory import Trajectory, TrajectoryError
@@ -50,7 +50,7 @@ class ElbowSeries:
     joint_compression: np.ndarray
     d_art: float
     frame_positions: dict               # name -> [n, 3] world positions (m)
-    body_mass: float                    # kg
+    body_weight: float                  # N, the model's (PitcherModel.body_weight)
 
 
 ElbowSource = Callable[[Trajectory], ElbowSeries]
@@ -59,19 +59,23 @@ DESCRIPTOR_FRAMES = ("humerus_r", "ball", "pelvis", "upper_torso")
 
 @dataclasses.dataclass(frozen=True)
 class AnalysisSettings:
+    """The analysis's constants (analysis.yaml) and the pitcher model's contact threshold
+    (share of body weight) that it uses."""
+
     reserve_excursion_percent: float
-    lead_foot_contact_threshold_bw: float
-    gravity: float
+    ground_contact_threshold_bw: float
 
     @classmethod
-    def load(cls, path=None) -> "AnalysisSettings":
+    def load(cls, path=None, model=None) -> "AnalysisSettings":
+        """analysis.yaml (or ``path``), and the threshold of ``model`` (a PitcherModel; default:
+        the installed pitcher.yaml's)."""
         path = path or package_data_file("pitch_analysis", "analysis.yaml", __file__)
         with open(path, encoding="utf-8") as stream:
             data = yaml.safe_load(stream)
         if data["throw_progress_start"] != "motion_start":
             raise ValueError(f"throw_progress_start {data['throw_progress_start']!r}: only motion_start is defined")
-        contact = load_spec()["contact"]
-        return cls(data["reserve_excursion_percent"], contact["ground_contact_threshold_bw"], data["gravity"])
+        pitcher = model.pitcher if model is not None else scale_pitcher(load_spec())
+        return cls(data["reserve_excursion_percent"], pitcher.contact["ground_contact_threshold_bw"])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -188,11 +192,11 @@ def analyse(trajectory: Trajectory, elbow: ElbowSource, peak_torques: dict, rese
         if abs(reserve_percent[k, j]) > settings.reserve_excursion_percent:
             excursions.append(ReserveExcursion(name, float(reserve_percent[k, j]), float(progress[k])))
 
-    weight = series.body_mass * settings.gravity
+    weight = series.body_weight
     grf = 100.0 * tr.contact_forces / weight
     lead = [tr.contact_names.index("lead_heel"), tr.contact_names.index("lead_toe")]
     lead_vertical = tr.contact_forces[:, lead, 2].sum(axis=1) / weight
-    in_air = lead_vertical < settings.lead_foot_contact_threshold_bw
+    in_air = lead_vertical < settings.ground_contact_threshold_bw
     dt = np.diff(tr.time)
     air = in_air.astype(float)
     air_share = 100.0 * float(np.sum(dt * 0.5 * (air[1:] + air[:-1]))) / float(tr.time[-1] - tr.time[0])
@@ -238,6 +242,6 @@ def in_process_elbow(model, muscles) -> ElbowSource:
         loads = elbow_loads(model, muscles, data, tr.q, tr.v, tr.a, tendon)
         pos, _, _ = forward_kinematics(model, data, tr.q, list(DESCRIPTOR_FRAMES))
         return ElbowSeries(loads.joint_compression, articulation_moment_arm(model),
-                           {name: pos[:, k] for k, name in enumerate(DESCRIPTOR_FRAMES)}, model.pitcher.body_mass)
+                           {name: pos[:, k] for k, name in enumerate(DESCRIPTOR_FRAMES)}, model.body_weight)
 
     return source

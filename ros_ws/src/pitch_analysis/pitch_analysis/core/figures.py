@@ -16,12 +16,14 @@ from __future__ import annotations
 
 import os
 import pathlib
-from typing import Callable, Mapping
+from typing import Mapping
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import MaxNLocator
+
+from pitch_model.core.files import write_atomically
 
 from .analysis import AnalysisSettings, PitchAnalysis
 
@@ -181,21 +183,6 @@ def plot_reserve_actuators(analyses: Analyses, band_percent: float | None = None
     axes[-1].legend(*axes[0].get_legend_handles_labels(), loc="center", fontsize=8)
     _title(fig, "Reserve actuators, % of peak joint torque (after Attias et al., Appendix F)", analyses)
     return fig
-
-
-def write_atomically(path: str | os.PathLike, write: Callable) -> pathlib.Path:
-    """Call ``write(stream)`` on a binary file beside ``path``, then rename it onto ``path``: a
-    failure leaves nothing under the final name (and an earlier file there untouched)."""
-    path = pathlib.Path(path)
-    partial = path.with_name(f".{path.name}.{os.getpid()}.partial")
-    try:
-        with open(partial, "wb") as stream:
-            write(stream)
-        os.replace(partial, path)
-    except BaseException:
-        partial.unlink(missing_ok=True)
-        raise
-    return path
 
 
 def save_png(fig: Figure, path: str | os.PathLike) -> pathlib.Path:

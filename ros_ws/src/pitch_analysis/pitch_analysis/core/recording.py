@@ -49,7 +49,6 @@ import re
 import shutil
 from typing import Iterator, NamedTuple
 
-import numpy as np
 import yaml
 from ament_index_python.packages import get_package_share_directory
 from mcap.reader import make_reader
@@ -57,8 +56,12 @@ from mcap.writer import CompressionType
 from mcap_ros2.decoder import DecoderFactory
 from mcap_ros2.writer import Writer
 
-from .analysis import UCL_LOAD_SCALARS, UCL_LOAD_SERIES, PitchAnalysis
+from pitch_model.core.files import write_atomically
+from pitch_model.core.trajectory import WORLD, flat_floats, time_fields
+
+from .analysis import PitchAnalysis
 from .trajectory import Trajectory
+from .ucl_load import ucl_load_fields
 
 METADATA_FILE = "metadata.yaml"
 ROS_DISTRO = "jazzy"                      # the format written is Jazzy's, whatever the host has
@@ -69,7 +72,6 @@ BALL = "/pitch/ball"
 GRF_PREFIX = "/pitch/grf/"
 UCL_SAMPLE = "/pitch/ucl_sample"
 UCL_LOAD = "/pitch/ucl_load"
-WORLD = "world"
 
 DELIMITER = "=" * 80 + "\n"
 # local_message_definition_source.cpp: MSG_FIELD_TYPE_REGEX and PRIMITIVE_TYPES.
@@ -172,46 +174,18 @@ def _ns(seconds: float) -> int:
     return int(round(float(seconds) * 1e9))
 
 
-def _time(ns: int) -> dict:
-    """builtin_interfaces Time or Duration fields of a nanosecond count."""
-    sec, nanosec = divmod(ns, 1_000_000_000)
-    return {"sec": sec, "nanosec": nanosec}
-
-
 def _header(stamp_ns: int, frame_id: str = "") -> dict:
-    return {"stamp": _time(stamp_ns), "frame_id": frame_id}
-
-
-def _floats(values) -> list:
-    """A float64 array, row-major, as the list the CDR writer takes (values unchanged)."""
-    return np.asarray(values, dtype=np.float64).ravel().tolist()
+    return {"stamp": time_fields(stamp_ns), "frame_id": frame_id}
 
 
 def _vector(values) -> dict:
-    x, y, z = _floats(values)
+    x, y, z = flat_floats(values)
     return {"x": x, "y": y, "z": z}
 
 
-def _trajectory(tr: Trajectory, stamp_ns: int) -> dict:
-    """PitchTrajectory with exactly the trajectory's values (time as its Duration in ns)."""
-    points = [{"positions": _floats(tr.q[k]), "velocities": _floats(tr.v[k]), "accelerations": _floats(tr.a[k]),
-               "effort": _floats(tr.effort[k]), "time_from_start": _time(_ns(t))} for k, t in enumerate(tr.time)]
-    return {
-        "header": _header(stamp_ns, WORLD), "run_id": tr.run_id, "converged": bool(tr.converged),
-        "solver_status": tr.solver_status, "objective": float(tr.objective), "iterations": int(tr.iterations),
-        "wall_time": float(tr.wall_time), "request_yaml": tr.request_yaml,
-        "joints": {"header": _header(stamp_ns, WORLD), "joint_names": list(tr.coordinate_names), "points": points},
-        "actuator_names": list(tr.actuator_names), "actuator_controls": _floats(tr.actuator_controls),
-        "muscle_names": list(tr.muscle_names), "excitations": _floats(tr.excitations),
-        "activations": _floats(tr.activations), "muscle_forces": _floats(tr.muscle_forces),
-        "contact_names": list(tr.contact_names), "contact_forces": _floats(tr.contact_forces),
-        "ball_position": _floats(tr.ball_position), "ball_velocity": _floats(tr.ball_velocity),
-    }
-
-
 def _joint_state(tr: Trajectory, k: int, stamp_ns: int) -> dict:
-    return {"header": _header(stamp_ns), "name": list(tr.coordinate_names), "position": _floats(tr.q[k]),
-            "velocity": _floats(tr.v[k]), "effort": _floats(tr.effort[k])}
+    return {"header": _header(stamp_ns), "name": list(tr.coordinate_names), "position": flat_floats(tr.q[k]),
+            "velocity": flat_floats(tr.v[k]), "effort": flat_floats(tr.effort[k])}
 
 
 def _ball(tr: Trajectory, k: int, stamp_ns: int) -> dict:
@@ -234,28 +208,17 @@ def _ucl_sample(an: PitchAnalysis, k: int, stamp_ns: int) -> dict:
     return {"header": _header(stamp_ns), "run_id": an.run_id, "converged": bool(an.converged), **values}
 
 
-def _ucl_load(an: PitchAnalysis, stamp_ns: int, output_directory: str) -> dict:
-    """UclLoad with the full analysis result and its headline in ``message``."""
-    series = {name: _floats(getattr(an, name)) for name in UCL_LOAD_SERIES}
-    scalars = {name: float(getattr(an, name)) for name in UCL_LOAD_SCALARS}
-    return {"header": _header(stamp_ns), "run_id": an.run_id, "valid": True, "converged": bool(an.converged),
-            "message": an.headline(),
-            "output_directory": output_directory, **series, **scalars,
-            "muscle_names": list(an.muscle_names), "peak_activation": _floats(an.peak_activation),
-            "peak_activation_progress": _floats(an.peak_activation_progress)}
-
-
 def _messages(tr: Trajectory, an: PitchAnalysis, start_time_ns: int, output_directory: str):
     """(topic, log_time_ns, message dict) in time order, built as they are written."""
     stamps = [start_time_ns + _ns(t) for t in tr.time]
-    yield TRAJECTORY, stamps[0], _trajectory(tr, stamps[0])
+    yield TRAJECTORY, stamps[0], tr.message_fields(stamps[0])
     for k, stamp in enumerate(stamps):
         yield JOINT_STATES, stamp, _joint_state(tr, k, stamp)
         yield BALL, stamp, _ball(tr, k, stamp)
         for c, name in enumerate(tr.contact_names):
             yield GRF_PREFIX + name, stamp, _wrench(tr, k, c, stamp)
         yield UCL_SAMPLE, stamp, _ucl_sample(an, k, stamp)
-    yield UCL_LOAD, stamps[-1], _ucl_load(an, stamps[-1], output_directory)
+    yield UCL_LOAD, stamps[-1], {"header": _header(stamps[-1]), **ucl_load_fields(an, output_directory, an.headline())}
 
 
 # --- the bag ------------------------------------------------------------------------------------
@@ -315,15 +278,6 @@ def bag_metadata(file_name: str, topics: list[Topic], counts: dict, first_ns: in
     }
 
 
-def _write_synced(path: pathlib.Path, write):
-    """``write(stream)`` into a new file, flushed to disk; returns what ``write`` returns."""
-    with open(path, "wb") as stream:
-        result = write(stream)
-        stream.flush()
-        os.fsync(stream.fileno())
-    return result
-
-
 def _write_mcap(stream, file_name: str, topics: list[Topic], messages) -> dict:
     """The MCAP of ``messages`` ((topic, log_time_ns, dict) in time order), finished with its
     summary; returns the bag metadata it also stores as the ``rosbag2`` record."""
@@ -359,10 +313,11 @@ def write_recording(directory, trajectory: Trajectory, analysis: PitchAnalysis, 
     try:
         file_name = f"{directory.name}_0.mcap"
         messages = _messages(trajectory, analysis, int(start_time_ns), str(directory.parent.resolve()))
-        metadata = _write_synced(partial / file_name, lambda stream: _write_mcap(
-            stream, file_name, recording_topics(trajectory), messages))
-        _write_synced(partial / METADATA_FILE, lambda stream: stream.write(
-            _dump({"rosbag2_bagfile_information": metadata}).encode()))
+        written = {}
+        write_atomically(partial / file_name, lambda stream: written.update(
+            metadata=_write_mcap(stream, file_name, recording_topics(trajectory), messages)))
+        write_atomically(partial / METADATA_FILE, lambda stream: stream.write(
+            _dump({"rosbag2_bagfile_information": written["metadata"]}).encode()))
         os.rename(partial, directory)
     except BaseException:
         shutil.rmtree(partial, ignore_errors=True)

@@ -1,7 +1,8 @@
 """A run's ``report.md``: the headline numbers of Section 3 and the figures (ROS-free).
 
-The summary is summary.json's content: ``{"run_id", "request": {...}, "solver": {"status",
-"converged", "iterations", "wall_time"}, "analysis": PitchAnalysis.summary()}``. Formats:
+The summary is summary.json's content: ``{"run_id", "pitcher": {...}, "request": {...},
+"case": {...}, "solver": {"status", "converged", "iterations", "wall_time"}, "analysis":
+PitchAnalysis.summary()}``. Formats:
 ball speed ``41.6 m/s (93.1 mph)``; duration ``0.440 s``; UCL load ``117.0 N·m``; throw
 progress ``73.0 %``; joint compression ``1698 N``; angles ``38.7°``; lead-foot air share
 ``50.0 %``; Table 2 in whole percent as the paper prints it (activation % of maximum,
@@ -13,8 +14,10 @@ from __future__ import annotations
 import os
 import pathlib
 
+from pitch_model.core.files import write_text_atomically
+
 from .analysis import AnalysisSettings
-from .figures import FIGURES, NOT_CONVERGED, write_atomically
+from .figures import FIGURES, NOT_CONVERGED
 
 MPH = 0.44704   # m/s per mile per hour (exact)
 
@@ -73,7 +76,10 @@ def _solver(summary: dict) -> list[str]:
     lines = [] if solver["converged"] else [
         f"**WARNING: {NOT_CONVERGED} (solver status {solver['status']}): not a valid pitch; "
         "the numbers below describe the last iterate.**", ""]
-    return lines + [f"- Request: {request}",
+    pitcher = summary["pitcher"]
+    case = ", ".join(f"{k}: {v}" for k, v in summary["case"].items() if k != "constants")
+    return lines + [f"- Request: {request}", f"- Case solved: {case}",
+                    f"- Pitcher: {pitcher['height']} m, {pitcher['body_mass']} kg, data {pitcher['data_digest'][:12]}",
                     f"- Solver: {solver['status']}, converged: {'yes' if solver['converged'] else 'no'}, "
                     f"{solver['iterations']} iterations, {solver['wall_time']:.1f} s"]
 
@@ -92,4 +98,4 @@ def report_text(directory, summary: dict, figure_paths) -> str:
 def write_report(directory, summary: dict, figure_paths) -> pathlib.Path:
     """Write ``directory/report.md`` atomically; return its path."""
     text = report_text(directory, summary, figure_paths)
-    return write_atomically(pathlib.Path(directory) / "report.md", lambda stream: stream.write(text.encode("utf-8")))
+    return write_text_atomically(pathlib.Path(directory) / "report.md", text)

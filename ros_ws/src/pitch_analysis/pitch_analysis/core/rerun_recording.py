@@ -37,9 +37,7 @@ The recording's name is the run id, prefixed with NOT_CONVERGED when the solve d
 """
 from __future__ import annotations
 
-import contextlib
 import logging
-import os
 import pathlib
 import socket
 import uuid
@@ -47,12 +45,17 @@ import warnings
 from urllib.parse import urlsplit
 
 import numpy as np
-import rerun as rr
-import rerun.blueprint as rrb
-from rerun.chunk import RrdReader
-from rerun.error_utils import RerunWarning, catch_and_log_exceptions
+
+from .rerun_analytics import opt_out
+
+opt_out()   # before the SDK starts: no usage analytics from athlete data's tools
+import rerun as rr  # noqa: E402
+import rerun.blueprint as rrb  # noqa: E402
+from rerun.chunk import RrdReader  # noqa: E402
+from rerun.error_utils import RerunWarning, catch_and_log_exceptions  # noqa: E402
 
 from pitch_model.core.dynamics import forward_kinematics
+from pitch_model.core.files import replacing
 
 from .analysis import PitchAnalysis
 from .trajectory import Trajectory
@@ -119,19 +122,13 @@ def _new_stream(recording_id: str) -> rr.RecordingStream:
 
 def _write_file(path: pathlib.Path, recording_id: str, model, trajectory, analysis) -> None:
     """The whole recording under a temporary name in the same directory, checked, then renamed."""
-    partial = path.with_name(f".{path.name}.{recording_id}.partial")
-    try:
+    with replacing(path) as partial:
         rec = _new_stream(recording_id)
         _sink_operation(path, lambda: rec.set_sinks(rr.FileSink(str(partial))))
         _log_pitch(rec, model, trajectory, analysis)
         _sink_operation(path, rec.flush)
         rec.disconnect()
         _check_complete(path, partial)
-        os.replace(partial, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            partial.unlink()
-        raise
 
 
 def _sink_operation(path: pathlib.Path, operation) -> None:

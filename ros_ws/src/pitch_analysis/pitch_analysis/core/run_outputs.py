@@ -21,10 +21,11 @@ import dataclasses
 import json
 import os
 import pathlib
-import threading
 import time
 
 import yaml
+
+from pitch_model.core.files import partial_path, write_text_atomically
 
 from .analysis import PitchAnalysis
 from .figures import write_figures
@@ -64,33 +65,32 @@ def run_directory(root: pathlib.Path, run_id: str) -> pathlib.Path:
         return candidate
 
 
-def _write_json(path: pathlib.Path, content: dict) -> None:
-    partial = path.with_name(path.name + ".partial")
-    with open(partial, "w", encoding="utf-8") as stream:
-        json.dump(content, stream, indent=2)
-        stream.flush()
-        os.fsync(stream.fileno())
-    os.replace(partial, path)
-
-
 def _point_latest(root: pathlib.Path, directory: pathlib.Path) -> None:
     # A partial link of this process and thread's own: two writers at once must not share one.
-    link, partial = root / "latest", root / f".latest.{os.getpid()}.{threading.get_ident()}.partial"
+    link = root / "latest"
+    partial = partial_path(link)
     if partial.is_symlink() or partial.exists():
         partial.unlink()
     partial.symlink_to(directory.name)
     os.replace(partial, link)
 
 
-def summary_of(trajectory: Trajectory, analysis: PitchAnalysis, files: dict) -> dict:
-    """summary.json's content (keys documented in the README)."""
+def _parsed(text: str) -> dict:
+    """A YAML mapping of the record (request_yaml, case_yaml), or the text under ``unparsed``."""
     try:
-        request = yaml.safe_load(trajectory.request_yaml) or {}
+        return yaml.safe_load(text) or {}
     except yaml.YAMLError:
-        request = {"unparsed": trajectory.request_yaml}
+        return {"unparsed": text}
+
+
+def summary_of(trajectory: Trajectory, analysis: PitchAnalysis, files: dict, directory: pathlib.Path) -> dict:
+    """summary.json's content (keys documented in the README); ``directory``: the absolute run directory."""
     return {
         "run_id": trajectory.run_id,
-        "request": request,
+        "output_directory": str(directory),
+        "pitcher": trajectory.pitcher.fields(),
+        "request": _parsed(trajectory.request_yaml),
+        "case": _parsed(trajectory.case_yaml),
         "solver": {"status": trajectory.solver_status, "converged": trajectory.converged,
                    "iterations": trajectory.iterations, "wall_time": trajectory.wall_time,
                    "objective": trajectory.objective},
@@ -103,7 +103,7 @@ def write_run(root, trajectory: Trajectory, analysis: PitchAnalysis, model, reru
               start_time_ns: int | None = None) -> RunOutputs:
     """Write every output of one analysed pitch; raises OSError (unwritable root, full disk)
     with nothing incomplete presented as complete."""
-    root = pathlib.Path(root)
+    root = pathlib.Path(root).resolve()
     directory = run_directory(root, trajectory.run_id)
     timings, files = {}, {}
     start_time_ns = time.time_ns() if start_time_ns is None else start_time_ns
@@ -119,8 +119,8 @@ def write_run(root, trajectory: Trajectory, analysis: PitchAnalysis, model, reru
     figures = timed("figures", lambda: write_figures(directory, {trajectory.run_id: analysis}))
     files.update(recording=os.path.relpath(bag, directory), mcap=os.path.relpath(mcap_files(bag)[0], directory), rerun=os.path.relpath(rrd, directory),
                  figures=[os.path.relpath(p, directory) for p in figures], report="report.md")
-    summary = summary_of(trajectory, analysis, files)
+    summary = summary_of(trajectory, analysis, files, directory)
     timed("report", lambda: write_report(directory, summary, figures))
-    _write_json(directory / SUMMARY, summary)
+    write_text_atomically(directory / SUMMARY, json.dumps(summary, indent=2))
     _point_latest(root, directory)
     return RunOutputs(directory, summary, timings)

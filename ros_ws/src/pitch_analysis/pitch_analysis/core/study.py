@@ -2,9 +2,10 @@
 
     python -m pitch_analysis.core.study runs/<case1> runs/<case2> runs/<case3> --output study/
 
-Each run is re-analysed in-process from its ``solution.npz`` (the same numbers as its
-``summary.json``: the analysis is deterministic) and labelled "Case <id>" from its request, or
-by its run id; the four figures then hold every run, a non-converged one marked.
+Each run is re-analysed in-process from its ``solution.npz`` with the pitcher it was solved for
+(its record's identity; a run whose data files differ from the installed ones is refused), and
+labelled "Case <id>" from its request, or by its run id; the four figures then hold every run, a
+non-converged one marked.
 """
 from __future__ import annotations
 
@@ -14,8 +15,9 @@ import pathlib
 
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
+from pitch_model.core.pitcher_identity import PitcherIdentity
 
-from .analysis import PitchAnalysis, analyse, in_process_elbow
+from .analysis import AnalysisSettings, PitchAnalysis, analyse, in_process_elbow
 from .figures import write_figures
 from .trajectory import Trajectory
 
@@ -31,14 +33,22 @@ def _label(directory: pathlib.Path) -> str:
     return f"Case {case} at {speed:.1f} m/s" if case and speed else directory.name
 
 
-def load_study(directories, model: PitcherModel, muscles: MuscleSet) -> dict[str, PitchAnalysis]:
-    """label -> analysis of each run directory (its solution.npz)."""
-    peaks = dict(zip(model.names, model.peak_torques))
-    out = {}
+def load_study(directories) -> dict[str, PitchAnalysis]:
+    """label -> analysis of each run directory (its solution.npz), with the run's own pitcher."""
+    out, models = {}, {}
     for directory in map(pathlib.Path, directories):
-        tr = Trajectory.from_solution_file(directory / "solution.npz", model.names, muscles.names)
+        tr = Trajectory.load(directory / "solution.npz")
+        key = (tr.pitcher.height, tr.pitcher.body_mass)
+        if key not in models:
+            model = PitcherModel.build(*key)
+            models[key] = (model, MuscleSet.build(model), PitcherIdentity.of(model))
+        model, muscles, identity = models[key]
+        if not identity.same_as(tr.pitcher):
+            raise ValueError(f"{directory}: solved for {tr.pitcher}, not a pitcher of the installed data files")
         label = _label(directory)
-        out[label if label not in out else f"{label} ({directory.name})"] = analyse(tr, in_process_elbow(model, muscles), peaks, model.pitcher.reserve_coordinates)
+        out[label if label not in out else f"{label} ({directory.name})"] = analyse(
+            tr, in_process_elbow(model, muscles), dict(zip(model.names, model.peak_torques)),
+            model.pitcher.reserve_coordinates, AnalysisSettings.load(model=model))
     return out
 
 
@@ -46,11 +56,8 @@ def main(args=None):
     parser = argparse.ArgumentParser(prog="study", description=__doc__.splitlines()[0])
     parser.add_argument("runs", nargs="+", help="run directories (each with solution.npz)")
     parser.add_argument("--output", default="study", help="directory for figures/ (default: study)")
-    parser.add_argument("--height", type=float, default=1.905, help="pitcher height the runs were solved with, m")
-    parser.add_argument("--body-mass", type=float, default=97.5, help="pitcher mass, kg")
     options = parser.parse_args(args)
-    model = PitcherModel.build(options.height, options.body_mass)
-    analyses = load_study(options.runs, model, MuscleSet.build(model))
+    analyses = load_study(options.runs)
     for label, a in analyses.items():
         mark = "" if a.converged else "  NOT CONVERGED"
         print(f"{label}: peak UCL load {a.peak_ucl_load:.1f} N m at {a.peak_ucl_progress:.0f} %, "

@@ -7,8 +7,9 @@
   in-process (pitch_model core), for a notebook-like embedded run without the model node.
 - Publishes ``/pitch/ucl_load`` (UclLoad; reliable, transient local): the results, or
   ``valid: false`` with the reason for a trajectory it cannot analyse (wrong sizes, NaN, the
-  model node not answering). A non-converged solve is analysed and marked (``converged:
-  false`` in the message and in every output) unless ``analyse_non_converged`` is false.
+  model node not answering, a pitcher identity other than the model node's: both named). A
+  non-converged solve is analysed and marked (``converged: false`` in the message and in every
+  output) unless ``analyse_non_converged`` is false.
 - Writes the run directory (pitch_analysis.core.run_outputs) under ``output_root``; a failure
   there (unwritable, disk full) is reported in the message with ``output_directory`` empty.
 Parameters: output_root, model_prefix, use_model_service, service_timeout (s),
@@ -22,23 +23,19 @@ import traceback
 import numpy as np
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header
 
-from pitch_analysis.core.analysis import DESCRIPTOR_FRAMES, ElbowSeries, analyse, in_process_elbow
+from pitch_analysis.core.analysis import DESCRIPTOR_FRAMES, AnalysisSettings, ElbowSeries, analyse, in_process_elbow
 from pitch_analysis.core.run_outputs import write_run
 from pitch_analysis.core.trajectory import Trajectory, TrajectoryError
-from pitch_analysis.node.messages import ucl_load_message
+from pitch_analysis.core.ucl_load import ucl_load_fields
 from pitch_interfaces.msg import PitchTrajectory, UclLoad
 from pitch_interfaces.srv import ForwardKinematics, GetModel, InverseDynamics
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
+from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.core.share import default_output_root
-from pitch_model.node.model_node import as_float64
-from pitch_model.node.service_call import ServiceCallError, call_and_wait
-from pitch_model.node.spin import spin
-
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+from pitch_model.node.ros_common import LATCHED, ServiceCallError, as_float64, call_and_wait, set_fields, spin
 
 
 class ModelServiceError(RuntimeError):
@@ -57,7 +54,7 @@ class PitchAnalysisNode(Node):
         self.declare_parameter("rerun_url", "")
         self._queries = ReentrantCallbackGroup()
         self._model_clients = {}
-        self._model = None                       # (PitcherModel, MuscleSet, GetModel.Response), on first use
+        self._model = None                       # (PitcherModel, MuscleSet, GetModel.Response, PitcherIdentity)
         self._lock = threading.Lock()
         self.publisher = self.create_publisher(UclLoad, "/pitch/ucl_load", LATCHED)
         self.create_subscription(PitchTrajectory, "/pitch/trajectory", self.on_trajectory, LATCHED,
@@ -78,19 +75,24 @@ class PitchAnalysisNode(Node):
         return answer
 
     def _pitcher(self):
-        """The model node's pitcher (GetModel), and the same PitcherModel built here for the 3D view."""
+        """(PitcherModel, MuscleSet, GetModel response or None, PitcherIdentity): the model node's
+        pitcher, asked for each trajectory and built here (for the 3D view) when it changed;
+        without the model service, the data file's default pitcher."""
         with self._lock:
-            if self._model is None:
-                if self.get_parameter("use_model_service").value:
-                    description = self._call(GetModel, "get_model", GetModel.Request())
-                    model = PitcherModel.build(description.height, description.body_mass)
-                else:
-                    model, description = PitcherModel.build(), None
-                self._model = (model, MuscleSet.build(model), description)
+            if not self.get_parameter("use_model_service").value:
+                if self._model is None:
+                    model = PitcherModel.build()
+                    self._model = (model, MuscleSet.build(model), None, PitcherIdentity.of(model))
+                return self._model
+            description = self._call(GetModel, "get_model", GetModel.Request())
+            identity = PitcherIdentity.from_fields(description)
+            if self._model is None or not self._model[3].same_as(identity):
+                model = PitcherModel.build(identity.height, identity.body_mass)
+                self._model = (model, MuscleSet.build(model), description, identity)
             return self._model
 
     def _service_elbow(self, tr: Trajectory) -> ElbowSeries:
-        model, _, description = self._pitcher()
+        model, _, description, _ = self._pitcher()
         n = tr.n_samples
         states = dict(n_samples=n, q=as_float64(tr.q), v=as_float64(tr.v), a=as_float64(tr.a))
         dynamics = self._call(InverseDynamics, "inverse_dynamics", InverseDynamics.Request(
@@ -99,7 +101,7 @@ class PitchAnalysisNode(Node):
             n_samples=n, q=states["q"], frames=list(DESCRIPTOR_FRAMES)))
         positions = np.asarray(kinematics.positions).reshape(n, len(DESCRIPTOR_FRAMES), 3)
         return ElbowSeries(np.asarray(dynamics.joint_compression), description.articulation_moment_arm,
-                           {name: positions[:, k] for k, name in enumerate(DESCRIPTOR_FRAMES)}, description.body_mass)
+                           {name: positions[:, k] for k, name in enumerate(DESCRIPTOR_FRAMES)}, model.body_weight)
 
     # --- one trajectory ---------------------------------------------------------------
     def on_trajectory(self, msg: PitchTrajectory) -> None:
@@ -121,13 +123,15 @@ class PitchAnalysisNode(Node):
         if not msg.converged and not self.get_parameter("analyse_non_converged").value:
             raise TrajectoryError(f"the solve did not converge ({msg.solver_status}); analyse_non_converged is false")
         tr = Trajectory.from_message(msg)
-        model, muscles, description = self._pitcher()
+        model, muscles, description, identity = self._pitcher()
+        if not tr.pitcher.same_as(identity):
+            raise TrajectoryError(f"the trajectory's pitcher ({tr.pitcher}) is not the model node's ({identity})")
         if description is not None and tuple(description.coordinate_names) != tr.coordinate_names:
             raise TrajectoryError("the trajectory's coordinates are not the model node's (Appendix A order)")
         source = self._service_elbow if description is not None else in_process_elbow(model, muscles)
         peak = dict(zip(model.names, model.peak_torques))
         reserves = [n.removesuffix("_reserve") for n in tr.actuator_names if n.endswith("_reserve")]
-        analysis = analyse(tr, source, peak, reserves)
+        analysis = analyse(tr, source, peak, reserves, AnalysisSettings.load(model=model))
         directory, note = "", ""
         if self.get_parameter("write_outputs").value:
             root = self.get_parameter("output_root").value or default_output_root()
@@ -141,9 +145,7 @@ class PitchAnalysisNode(Node):
                 self.get_logger().error(f"{tr.run_id}: outputs not written under {root}: {error}")
         message = analysis.headline() + note
         self.get_logger().info(f"{tr.run_id}: {message}" + (f" -> {directory}" if directory else ""))
-        out = ucl_load_message(analysis, directory, message)
-        out.header = header
-        return out
+        return set_fields(UclLoad(header=header), ucl_load_fields(analysis, directory, message))
 
 
 def main(args=None):

@@ -29,7 +29,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProf
 from rclpy.utilities import remove_ros_args
 
 from pitch_analysis.core.recording import iter_messages, read_topics
-from pitch_model.node.spin import spin
+from pitch_model.node.ros_common import spin
 
 DEFAULT_DEPTH = 10            # rmw_qos_profile_default.depth, Rosbag2QoS's default history
 DISCOVERY_WAIT = 0.5          # s before playing when no subscriber count is awaited

@@ -82,20 +82,6 @@ def _chain(pm: pin.Model, frame_id: int, joint_id: int) -> list[int] | None:
     return path[::-1]
 
 
-def _joint_rotation(model: PitcherModel, joint_id: int, q_pin: np.ndarray) -> np.ndarray:
-    """Rotation ``[n, 3, 3]`` of Pinocchio joint ``joint_id`` (child in parent axes) over the
-    samples, from its placement and, if revolute, Rodrigues' formula about its axis."""
-    pm = model.pin_model
-    placement = pm.jointPlacements[joint_id].rotation
-    coordinate = model.coordinates[model.names.index(pm.names[joint_id])]
-    if coordinate.prismatic:
-        return np.broadcast_to(placement, (q_pin.shape[0], 3, 3))
-    x, y, z = coordinate.axis
-    K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    angle = q_pin[:, pm.joints[joint_id].idx_q][:, None, None]
-    return placement @ (np.eye(3) + np.sin(angle) * K + (1.0 - np.cos(angle)) * (K @ K))
-
-
 def inverse_dynamics(
     model: PitcherModel,
     data: PitcherData,
@@ -142,6 +128,8 @@ def inverse_dynamics(
     # its chain needs only the local placements that rnea computes: no forward kinematics.
     paths = [_chain(pm, frame_in, jid) for jid in joint_ids] if frame_in is not None else []
     local_only = not contact_ids and all(path is not None for path in paths)
+    path_joints = sorted({j for path in paths for j in path}) if local_only else []
+    R_local = np.empty((n, len(path_joints), 3, 3))  # pd.liMi: child in parent axes
     R_joint = np.empty((n, len(joint_ids), 3, 3))
     o_joint = np.empty((n, len(joint_ids), 3))
     R_in = np.empty((n, 3, 3))
@@ -155,6 +143,8 @@ def inverse_dynamics(
         elif joint_ids and not local_only:
             pin.forwardKinematics(pm, pd, q_pin[i])
         tau[i] = pin.rnea(pm, pd, q_pin[i], v_pin[i], a_pin[i])
+        for k, j in enumerate(path_joints):
+            R_local[i, k] = pd.liMi[j].rotation
         for k, jid in enumerate(joint_ids):
             local[i, k] = forces_local[jid].vector
             if not local_only:
@@ -175,7 +165,7 @@ def inverse_dynamics(
         for k, path in enumerate(paths):
             R = np.broadcast_to(R_frame, (n, 3, 3))
             for j in path:
-                R = R @ _joint_rotation(model, j, q_pin)
+                R = R @ R_local[:, path_joints.index(j)]
             R_rel[:, k] = R
         wrenches = np.concatenate(
             [np.einsum("nkab,nkb->nka", R_rel, local[..., :3]), np.einsum("nkab,nkb->nka", R_rel, local[..., 3:])], axis=-1

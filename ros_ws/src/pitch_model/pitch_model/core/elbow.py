@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import casadi as ca
 import numpy as np
 
 from .dynamics import forward_kinematics, inverse_dynamics
@@ -66,6 +67,39 @@ def _hinge_axis(model: PitcherModel) -> np.ndarray:
     return np.array(next(c.axis for c in model.coordinates if c.name == FLEXION_AXIS_JOINT))
 
 
+def _joint_reaction(model: PitcherModel, total, directions, arms, tendon, radius_axis):
+    """The module docstring's formula for one sample, in CasADi SX (humerus frame): from the
+    total wrench ``total`` (6), the muscles' unit pull directions and entry points ``directions``,
+    ``arms`` (3 x m), their tendon forces ``tendon`` (m, N) and the radius's long axis
+    ``radius_axis`` (3), the reaction (6, after its hinge moment), the muscles' wrench (6), F_JC
+    and the valgus moment."""
+    pull = directions @ ca.diag(tendon)                                   # 3 x m
+    force = ca.sum2(pull)
+    moment = ca.sum2(ca.horzcat(*[ca.cross(arms[:, k], pull[:, k]) for k in range(pull.shape[1])]))
+    muscle_wrench = ca.vertcat(force, moment)
+    reaction = total - muscle_wrench
+    axis = ca.DM(_hinge_axis(model))
+    reaction = ca.vertcat(reaction[:3], reaction[3:] - ca.dot(reaction[3:], axis) * axis)
+    direction = ca.vertcat(*compression_direction([radius_axis[i] for i in range(3)], model.pitcher.elbow["direction_smoothing"], ops=ca))
+    compression = ca.dot(reaction[:3], direction)
+    valgus = ca.dot(reaction[3:], ca.DM(VALGUS_RESISTING_AXIS))
+    return reaction, muscle_wrench, compression, valgus
+
+
+def _joint_reaction_function(model: PitcherModel, n_muscles: int) -> ca.Function:
+    """:func:`_joint_reaction` as a Function of numeric inputs (for :func:`elbow_loads`)."""
+    total, radius_axis = ca.SX.sym("total", 6), ca.SX.sym("radius_axis", 3)
+    directions, arms = ca.SX.sym("directions", 3, n_muscles), ca.SX.sym("arms", 3, n_muscles)
+    tendon = ca.SX.sym("F_T", n_muscles)
+    inputs = [total, directions, arms, tendon, radius_axis]
+    return ca.Function("elbow_reaction", inputs, list(_joint_reaction(model, *inputs)))
+
+
+def _side_by_side(vectors: np.ndarray) -> np.ndarray:
+    """[n, m, 3] -> 3 x (n m): each sample's 3 x m matrix, side by side (a mapped Function's input)."""
+    return vectors.transpose(2, 0, 1).reshape(3, -1)
+
+
 def elbow_loads(
     model: PitcherModel,
     muscles: MuscleSet,
@@ -77,35 +111,29 @@ def elbow_loads(
     contact_frames=(),
     contact_forces=None,
 ) -> ElbowLoads:
-    """Elbow loads over a trajectory ``[n, 34]`` with tendon forces ``[n, 15]`` (N)."""
+    """Elbow loads over a trajectory ``[n, 34]`` with tendon forces ``[n, 15]`` (N): Pinocchio's
+    total elbow wrench and kinematics, then :func:`_joint_reaction`."""
     _, total = inverse_dynamics(model, data, q, v, a, contact_frames, contact_forces, ["elbow_r"], "humerus_r")
-    total = total[:, 0]
-    F = np.atleast_2d(tendon_forces)
-    pull = muscles.pull_directions(q) * F[:, :, None]                    # [n, m, 3]
+    n, m = q.shape[0], len(muscles.names)
+    directions = muscles.pull_directions(q)                              # [n, m, 3]
     arms = muscles.entry_points(q)                                       # [n, m, 3], from the elbow centre
-    muscle_wrench = np.concatenate([pull.sum(axis=1), np.cross(arms, pull).sum(axis=1)], axis=1)
-    reaction = total - muscle_wrench
-    # The hinge axis is expressed in the humerus frame (the elbow joint's parent).
-    axis = _hinge_axis(model)
-    reaction[:, 3:] -= (reaction[:, 3:] @ axis)[:, None] * axis
     _, rot, _ = forward_kinematics(model, data, q, ["humerus_r", "radius_r"])
     radius_axis = np.einsum("nba,nb->na", rot[:, 0], rot[:, 1, :, 1])   # radius +Y in humerus axes
-    direction = np.stack(compression_direction(radius_axis.T, model.pitcher.elbow["direction_smoothing"]), axis=1)
-    compression = np.einsum("na,na->n", reaction[:, :3], direction)
+    reaction, muscle_wrench, compression, valgus = (out.full() for out in _joint_reaction_function(model, m).map(n)(
+        total[:, 0].T, _side_by_side(directions), _side_by_side(arms), np.atleast_2d(tendon_forces).T, radius_axis.T))
     return ElbowLoads(
-        reaction=reaction,
-        muscle_wrench=muscle_wrench,
-        joint_compression=compression,
-        articulation_moment=compression * articulation_moment_arm(model),
-        valgus_moment=reaction[:, 3:] @ VALGUS_RESISTING_AXIS,
+        reaction=reaction.T,
+        muscle_wrench=muscle_wrench.T,
+        joint_compression=compression[0],
+        articulation_moment=compression[0] * articulation_moment_arm(model),
+        valgus_moment=valgus[0],
     )
 
 
 def elbow_loads_function(model: PitcherModel, muscles: MuscleSet, contact_frames=()):
     """CasADi Function ``(q, v, a, F_T, F) -> (reaction, F_JC, valgus_moment)``: the same loads
-    as :func:`elbow_loads` for one sample (F_T: 15 tendon forces, F: 3 x k contact forces)."""
-    import casadi as ca
-
+    as :func:`elbow_loads` for one sample (F_T: 15 tendon forces, F: 3 x k contact forces), with
+    the CasADi RNEA and the muscles' symbolic geometry."""
     from .symbolic_dynamics import rnea_expressions
 
     q, v, a = ca.SX.sym("q", model.nq), ca.SX.sym("v", model.nq), ca.SX.sym("a", model.nq)
@@ -118,17 +146,9 @@ def elbow_loads_function(model: PitcherModel, muscles: MuscleSet, contact_frames
     radius = pm.frames[model.frame_ids["radius_r"]].parentJoint
     R = world[humerus][0].T @ world[elbow][0]
     total = ca.vertcat(R @ spatial[elbow][:3], R @ spatial[elbow][3:])
-    pull = muscles.symbolic_pull_directions(q) @ ca.diag(tendon)          # 3 x m
-    arms = muscles.symbolic_entry_points(q)                               # 3 x m
-    force = ca.sum2(pull)
-    moment = ca.sum2(ca.horzcat(*[ca.cross(arms[:, k], pull[:, k]) for k in range(len(muscles.names))]))
-    reaction = total - ca.vertcat(force, moment)
-    axis = ca.DM(_hinge_axis(model))
-    reaction = ca.vertcat(reaction[:3], reaction[3:] - ca.dot(reaction[3:], axis) * axis)
     radius_axis = world[humerus][0].T @ world[radius][0][:, 1]
-    direction = ca.vertcat(*compression_direction([radius_axis[i] for i in range(3)], model.pitcher.elbow["direction_smoothing"], ops=ca))
-    compression = ca.dot(reaction[:3], direction)
-    valgus = ca.dot(reaction[3:], ca.DM(VALGUS_RESISTING_AXIS))
+    reaction, _, compression, valgus = _joint_reaction(
+        model, total, muscles.symbolic_pull_directions(q), muscles.symbolic_entry_points(q), tendon, radius_axis)
     return ca.Function(
         "elbow_loads", [q, v, a, tendon, F], [reaction, compression, valgus],
         ["q", "v", "a", "F_T", "F"], ["reaction", "joint_compression", "valgus_moment"],

@@ -59,7 +59,7 @@ class PitcherModel:
         self.pitcher = pitcher
         self.urdf = to_urdf(pitcher)
         self.pin_model = pin.buildModelFromXML(self.urdf)
-        self.pin_model.gravity = pin.Motion(np.array([0.0, 0.0, -9.80665, 0.0, 0.0, 0.0]))
+        self.pin_model.gravity = pin.Motion(np.array([0.0, 0.0, -pitcher.gravity, 0.0, 0.0, 0.0]))
         self.coordinates: tuple[Coordinate, ...] = pitcher.coordinates
         self.names = tuple(c.name for c in self.coordinates)
         self.labels = tuple(c.label for c in self.coordinates)
@@ -122,8 +122,10 @@ class PitcherModel:
 
     @property
     def body_weight(self) -> float:
-        """N: total mass times the model's gravity."""
-        return self.total_mass * float(np.linalg.norm(self.pin_model.gravity.linear))
+        """BW (N): the pitcher's body mass, the ball excluded, times gravity (pitcher.yaml's
+        definition, after Attias et al. Fig. E3 and Fleisig et al. 1995); the unit of ground
+        reactions, support loads and contact thresholds."""
+        return self.pitcher.body_mass * self.pitcher.gravity
 
     def standing_height(self) -> float:
         """Vertex height above the soles (m) in the neutral pose (all coordinates zero)."""

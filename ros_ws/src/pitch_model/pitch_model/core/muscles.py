@@ -14,9 +14,11 @@ Moment arms are r = -dL/dq (m), so a muscle's generalized force on a coordinate 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import logging
 import pathlib
 
+import casadi as ca
 import numpy as np
 import yaml
 
@@ -123,7 +125,7 @@ class MuscleSet:
             raise KeyError(f"unknown muscle(s) {unknown}; known: {list(self.names)}")
         return [self.names.index(n) for n in names]
 
-    # -- numeric (numpy, batched) --------------------------------------------------------
+    # -- numeric (batched): the symbolic expressions, evaluated -------------------------
     def _check_range(self, q: np.ndarray) -> None:
         if self._warned:
             return
@@ -134,19 +136,34 @@ class MuscleSet:
                 self._warned = True
                 return
 
+    @functools.cached_property
+    def _numeric(self) -> dict[str, tuple[ca.Function, ca.Sparsity]]:
+        """The symbolic geometry below as Functions of one configuration, each giving the
+        structural nonzeros of its matrix (the numeric methods map them over the samples)."""
+        q = ca.SX.sym("q", self.model.nq)
+        lengths = self.symbolic_lengths(q)
+        outputs = {"lengths": lengths, "moment_arms": -ca.jacobian(lengths, q),
+                   "pull_directions": self.symbolic_pull_directions(q).T, "entry_points": self.symbolic_entry_points(q).T}
+        return {name: (ca.Function(name, [q], [value[value.sparsity().find()]]), value.sparsity())
+                for name, value in outputs.items()}
+
+    def _evaluate(self, name: str, q: np.ndarray) -> np.ndarray:
+        """``_numeric[name]`` at each row of ``q`` [n, 34]: [n, rows, cols]."""
+        function, sparsity = self._numeric[name]
+        rows, cols = sparsity.get_triplet()
+        out = np.zeros((q.shape[0], sparsity.size1(), sparsity.size2()))
+        out[:, rows, cols] = function.map(q.shape[0])(q.T).full().T   # nonzeros x n, transposed
+        return out
+
     def lengths(self, q: np.ndarray) -> np.ndarray:
         """Musculotendon lengths ``[n, m]`` (m)."""
         q = np.atleast_2d(q)
         self._check_range(q)
-        return self.arm_scale * np.stack([g.length(q[:, g.coordinates]) for g in self.geometry], axis=1)
+        return self._evaluate("lengths", q)[:, :, 0]
 
     def moment_arms(self, q: np.ndarray) -> np.ndarray:
         """Moment arms ``[n, m, 34]`` (m): -dL/dq."""
-        q = np.atleast_2d(q)
-        out = np.zeros((q.shape[0], len(self.geometry), q.shape[1]))
-        for k, g in enumerate(self.geometry):
-            out[:, k, g.coordinates] = -self.arm_scale * g.length.gradient(q[:, g.coordinates])
-        return out
+        return self._evaluate("moment_arms", np.atleast_2d(q))
 
     def lengthening_speeds(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """dL/dt ``[n, m]`` (m/s) = -r . v."""
@@ -154,23 +171,12 @@ class MuscleSet:
 
     def pull_directions(self, q: np.ndarray) -> np.ndarray:
         """Unit directions ``[n, m, 3]`` (humerus frame) of each muscle's pull on the forearm."""
-        q = np.atleast_2d(q)
-        out = np.zeros((q.shape[0], len(self.geometry), 3))
-        for k, g in enumerate(self.geometry):
-            if g.pull is not None:
-                d = g.pull(q[:, g.pull_coordinates])
-                out[:, k] = d / np.linalg.norm(d, axis=1, keepdims=True)
-        return out
+        return self._evaluate("pull_directions", np.atleast_2d(q))
 
     def entry_points(self, q: np.ndarray) -> np.ndarray:
         """Points ``[n, m, 3]`` (m, humerus frame, from the elbow centre) where each muscle's
         pull enters the forearm."""
-        q = np.atleast_2d(q)
-        out = np.zeros((q.shape[0], len(self.geometry), 3))
-        for k, g in enumerate(self.geometry):
-            if g.entry is not None:
-                out[:, k] = self.arm_scale * g.entry(q[:, g.pull_coordinates])
-        return out
+        return self._evaluate("entry_points", np.atleast_2d(q))
 
     def rigid_tendon_forces(self, activations: np.ndarray, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Tendon forces ``[n, m]`` (N) with inextensible tendons."""
@@ -185,14 +191,10 @@ class MuscleSet:
     # -- symbolic (CasADi) ---------------------------------------------------------------
     def symbolic_lengths(self, q):
         """Musculotendon lengths (m) as a CasADi column, of the 34-vector symbol ``q``."""
-        import casadi as ca
-
         return self.arm_scale * ca.vertcat(*[g.length.symbolic([q[int(i)] for i in g.coordinates]) for g in self.geometry])
 
     def symbolic_pull_directions(self, q):
         """3 x m CasADi matrix of unit pull directions (humerus frame)."""
-        import casadi as ca
-
         cols = []
         for g in self.geometry:
             if g.pull is None:
@@ -204,7 +206,5 @@ class MuscleSet:
 
     def symbolic_entry_points(self, q):
         """3 x m CasADi matrix of entry points (m, humerus frame, from the elbow centre)."""
-        import casadi as ca
-
         cols = [ca.DM.zeros(3) if g.entry is None else g.entry.symbolic([q[int(i)] for i in g.pull_coordinates]) for g in self.geometry]
         return self.arm_scale * ca.horzcat(*cols)

@@ -63,7 +63,8 @@ class ScaledPitcher:
     attachments, ready to be written as URDF."""
 
     height: float
-    body_mass: float
+    body_mass: float                 # kg, the ball excluded
+    gravity: float                   # m/s^2, magnitude (acting along -Z of the world frame)
     length_scale: float
     segments: dict[str, Segment]
     landmarks: dict[str, tuple[str, tuple[float, float, float]]]
@@ -210,6 +211,7 @@ def scale_pitcher(spec: dict, height: float | None = None, body_mass: float | No
     return ScaledPitcher(
         height=height,
         body_mass=body_mass,
+        gravity=float(spec["gravity"]),
         length_scale=s,
         segments=segments,
         landmarks=landmarks,

@@ -11,21 +11,13 @@ import sys
 import time
 
 import numpy as np
-import rclpy
-from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 
 from pitch_interfaces.srv import ForwardKinematics, GetModel, InverseDynamics
-from pitch_model.node.model_node import PitchModelNode, as_float64
-from pitch_model.node.service_call import call_and_wait
-from pitch_model.node.spin import spin_in_background
+from pitch_model.node.model_node import PitchModelNode
+from pitch_model.node.ros_common import as_float64, call, client_node
 
 LANDMARKS = ("head_vertex", "shoulder_r", "elbow_r", "ball", "rear_foot", "lead_heel", "lead_toe")
-
-
-def call(node: Node, srv_type, name: str, request, timeout: float = 30.0):
-    """Call a service and wait for the answer (the executor spins in another thread)."""
-    return call_and_wait(node.create_client(srv_type, name), request, timeout)
 
 
 def summary(client: Node, prefix: str = "/pitch_model") -> str:
@@ -84,20 +76,9 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--external", action="store_true", help="query a pitch_model node that is already running")
     args, ros_args = parser.parse_known_args(argv if argv is not None else sys.argv[1:])
-    rclpy.init(args=[sys.argv[0], *ros_args])
-    executor = MultiThreadedExecutor()
-    nodes = [] if args.external else [PitchModelNode()]
-    client = Node("pitch_model_describe")
-    for node in [*nodes, client]:
-        executor.add_node(node)
-    spin_in_background(executor)
-    try:
+    nodes = () if args.external else (PitchModelNode,)
+    with client_node("pitch_model_describe", [sys.argv[0], *ros_args], nodes) as client:
         print(summary(client))
-    finally:
-        executor.shutdown()
-        for node in [*nodes, client]:
-            node.destroy_node()
-        rclpy.try_shutdown()
 
 
 if __name__ == "__main__":

@@ -4,12 +4,12 @@ Services (pitch_interfaces/srv, default QoS):
     ~/get_model           GetModel           URDF, coordinates, bounds, initial pose, frames
     ~/forward_kinematics  ForwardKinematics  batched frame positions, rotations, velocities
     ~/inverse_dynamics    InverseDynamics    batched generalized forces and joint reactions
-Parameters: ``height`` (m), ``body_mass`` (kg), ``data_file`` (path; empty = the installed
-``pitcher.yaml``). A bad request is answered with ``success: false`` and the reason.
+Parameters: ``height`` (m) and ``body_mass`` (kg) (0: the data file's), ``data_file`` (path;
+empty = the installed ``pitcher.yaml``). On the ROS route they are the one place that chooses
+the pitcher: the optimizer and the analysis take it from GetModel, with its identity (height,
+body mass, data digest). A bad request is answered with ``success: false`` and the reason.
 """
 from __future__ import annotations
-
-import array
 
 import numpy as np
 from rclpy.node import Node
@@ -19,14 +19,8 @@ from pitch_model.core.dynamics import QueryError, check_states, forward_kinemati
 from pitch_model.core.elbow import articulation_moment_arm, elbow_loads
 from pitch_model.core.model import FRAMES, PitcherModel
 from pitch_model.core.muscles import MuscleSet
-from pitch_model.node.spin import spin
-
-
-def as_float64(values: np.ndarray) -> array.array:
-    """A numpy array as the ``array('d')`` that rclpy takes for float64[] without copying per item."""
-    out = array.array("d")
-    out.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
-    return out
+from pitch_model.core.pitcher_identity import PitcherIdentity
+from pitch_model.node.ros_common import as_float64, set_fields, spin
 
 
 class PitchModelNode(Node):
@@ -34,21 +28,21 @@ class PitchModelNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__("pitch_model", **kwargs)
-        self.declare_parameter("height", 1.905)
-        self.declare_parameter("body_mass", 97.5)
+        self.declare_parameter("height", 0.0)        # m; 0: the data file's
+        self.declare_parameter("body_mass", 0.0)     # kg; 0: the data file's
         self.declare_parameter("data_file", "")
         data_file = self.get_parameter("data_file").value or None
         self.model = PitcherModel.build(
-            self.get_parameter("height").value, self.get_parameter("body_mass").value, data_file
+            self.get_parameter("height").value or None, self.get_parameter("body_mass").value or None, data_file
         )
         self.muscles = MuscleSet.build(self.model)
+        self.identity = PitcherIdentity.of(self.model, data_file)
         self.data = self.model.create_data()
         self.create_service(GetModel, "~/get_model", self.on_get_model)
         self.create_service(ForwardKinematics, "~/forward_kinematics", self.on_forward_kinematics)
         self.create_service(InverseDynamics, "~/inverse_dynamics", self.on_inverse_dynamics)
         self.get_logger().info(
-            f"pitcher {self.model.pitcher.height:.3f} m, {self.model.pitcher.body_mass:.1f} kg, "
-            f"{self.model.nq} DOF; pelvis height adjusted by {self.model.pelvis_height_adjustment:+.4f} m"
+            f"pitcher {self.identity}, {self.model.nq} DOF; pelvis height adjusted by {self.model.pelvis_height_adjustment:+.4f} m"
         )
 
     def _refuse(self, response, error: Exception):
@@ -70,8 +64,7 @@ class PitchModelNode(Node):
         response.peak_torques = as_float64(m.peak_torques)
         response.frame_names = list(FRAMES)
         response.reaction_joints = list(m.joints)
-        response.height = m.pitcher.height
-        response.body_mass = m.pitcher.body_mass
+        set_fields(response, self.identity.fields())
         response.ball_mass = m.pitcher.ball.mass
         response.muscle_names = list(self.muscles.names)
         response.max_isometric_forces = as_float64(np.array([p.max_isometric_force for p in self.muscles.parameters]))

@@ -25,6 +25,7 @@ class RequestError(ValueError):
 class CaseSpec:
     case_id: int
     name: str
+    formulation: str               # a declaration of cases.yaml's formulations (core.problem)
     target_ball_speed: float       # m/s
     w1_ball_speed: float
     w2_foot_speed: float
@@ -36,6 +37,11 @@ class CaseSpec:
     max_iterations: int
     max_wall_time: float           # s
     constants: dict                # the rest of cases.yaml's defaults
+
+    def values(self) -> dict:
+        """The case's values by name, as a formulation's entries name them (core.problem)."""
+        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "constants"}
+        return {**self.constants, **fields}
 
 
 def data_file() -> pathlib.Path:
@@ -79,10 +85,14 @@ def resolve(case_id: int, overrides: dict, defaults: dict, cases: dict | None = 
     mesh = int(overrides.get("mesh_intervals") or defaults["mesh_intervals"])
     if not MESH_LIMITS[0] <= mesh <= MESH_LIMITS[1]:
         raise RequestError(f"mesh_intervals must be in [{MESH_LIMITS[0]}, {MESH_LIMITS[1]}], got {mesh}")
+    formulation = str(overrides.get("formulation") or base["formulation"])
+    if formulation not in cases["formulations"]:
+        raise RequestError(f"formulation must be one of {sorted(cases['formulations'])}, got {formulation!r}")
     wall = _override("max_wall_time", overrides.get("max_wall_time"), float(defaults["max_wall_time"]))
     return CaseSpec(
         case_id=case_id,
         name=base.get("name", "custom"),
+        formulation=formulation,
         target_ball_speed=speed,
         mesh_intervals=mesh,
         max_iterations=int(overrides.get("max_iterations") or defaults["max_iterations"]),

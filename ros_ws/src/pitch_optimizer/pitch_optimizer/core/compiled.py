@@ -18,7 +18,15 @@ import tempfile
 
 import casadi as ca
 
+from pitch_model.core.files import publish
+
 COMPILER_FLAGS = ("-O1", "-fPIC", "-shared")
+
+
+def compiler_flags() -> tuple[str, ...]:
+    """$PITCH_COMPILE_FLAGS (whitespace-separated), else :data:`COMPILER_FLAGS`. The flags name the
+    library too, so libraries of other flags live side by side."""
+    return tuple(os.environ["PITCH_COMPILE_FLAGS"].split()) if os.environ.get("PITCH_COMPILE_FLAGS") else COMPILER_FLAGS
 
 
 def default_cache_directory() -> pathlib.Path:
@@ -39,19 +47,21 @@ def _source(function: ca.Function) -> str:
     return generator.dump()
 
 
-def _library(function: ca.Function, source: str, directory: pathlib.Path, cc: str) -> pathlib.Path:
-    digest = hashlib.sha256("\0".join([source, cc, *COMPILER_FLAGS]).encode()).hexdigest()[:20]
+def _library(function: ca.Function, source: str, directory: pathlib.Path, cc: str, flags) -> pathlib.Path:
+    digest = hashlib.sha256("\0".join([source, cc, *flags]).encode()).hexdigest()[:20]
     return directory / f"{function.name()}_{digest}.so"
 
 
-def missing(functions: list[ca.Function], directory: pathlib.Path) -> list[str]:
+def missing(functions: list[ca.Function], directory: pathlib.Path, flags=None) -> list[str]:
     """Names of ``functions`` that :func:`compiled` would compile (not in ``directory`` yet)."""
-    cc = compiler() or ""
-    return [f.name() for f in functions if not _library(f, _source(f), directory, cc).exists()]
+    cc, flags = compiler() or "", flags or compiler_flags()
+    return [f.name() for f in functions if not _library(f, _source(f), directory, cc, flags).exists()]
 
 
-def compiled(functions: list[ca.Function], directory: pathlib.Path) -> list[ca.Function]:
-    """``functions`` compiled (in parallel, those not in ``directory`` yet) and loaded."""
+def compiled(functions: list[ca.Function], directory: pathlib.Path, flags=None) -> list[ca.Function]:
+    """``functions`` compiled with the C compiler's ``flags`` (default :func:`compiler_flags`; in
+    parallel, those not in ``directory`` yet) and loaded."""
+    flags = flags or compiler_flags()
     directory.mkdir(parents=True, exist_ok=True)
     cc = compiler()
     if cc is None:
@@ -60,21 +70,21 @@ def compiled(functions: list[ca.Function], directory: pathlib.Path) -> list[ca.F
     with tempfile.TemporaryDirectory(dir=directory) as work:
         for function in functions:
             source = _source(function)
-            library = _library(function, source, directory, cc)
+            library = _library(function, source, directory, cc, flags)
             libraries.append(library)
             if library.exists():
                 continue
             c_file = pathlib.Path(work) / f"{function.name()}.c"
             c_file.write_text(source)
             partial = pathlib.Path(work) / library.name
-            jobs.append((subprocess.Popen([cc, *COMPILER_FLAGS, str(c_file), "-o", str(partial)],
+            jobs.append((subprocess.Popen([cc, *flags, str(c_file), "-o", str(partial)],
                                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT), partial, library))
         try:
             for process, partial, library in jobs:
                 output = process.communicate()[0]
                 if process.returncode:
                     raise RuntimeError(f"{cc} failed on {library.name}: {output.decode(errors='replace')[-2000:]}")
-                os.replace(partial, library)
+                publish(partial, library)
         finally:            # an error or an interrupt: stop the other compilations
             for process, _, _ in jobs:
                 if process.poll() is None:

@@ -11,9 +11,8 @@ conditions). By the chain rule, with the Lagrangian L = sigma f + lambda^T g,
 
 so the node function is differentiated once, for one point (its Jacobian and the Hessian of
 mu^T y, mapped over the mesh), and the outer function on its own: the same derivatives CasADi
-would generate from the expanded NLP (tests/test_derivatives.py compares them), built in about
-3 s instead of expanding and differentiating the whole NLP (34 s for step 2 at 50 intervals),
-and held in about 50 MB instead of 1.9 GB.
+would generate from the expanded NLP (tests/test_derivatives.py compares them), built and held
+at a fraction of the expanded NLP's time and memory (docs/decisions.md).
 """
 from __future__ import annotations
 
@@ -22,8 +21,10 @@ import pathlib
 import casadi as ca
 import numpy as np
 
+from .cases import load_cases
 from .compiled import compiled, missing
 from .node_model import node_function, stacked_outputs
+from .problem import formulation_outputs
 
 
 def point_functions(node_outputs: ca.Function) -> list[ca.Function]:
@@ -41,9 +42,14 @@ def point_functions(node_outputs: ca.Function) -> list[ca.Function]:
             ca.Function("point_vjp", [z, mu], [ca.jtimes(y, z, mu, True)])]
 
 
-def uncompiled(model, muscles, directory: pathlib.Path) -> list[str]:
-    """The point functions of ``model`` and ``muscles`` that are not compiled in ``directory`` yet."""
-    return missing(point_functions(stacked_outputs(node_function(model, muscles))), directory)
+def uncompiled(model, muscles, directory: pathlib.Path, outputs=None) -> list[str]:
+    """The point functions of ``model`` and ``muscles`` stacking the node ``outputs`` (names; None:
+    those of the default formulation) that are not compiled in ``directory`` yet."""
+    if outputs is None:
+        cases = load_cases()
+        outputs = formulation_outputs(cases["formulations"][cases["defaults"]["formulation"]])
+    node = node_function(model, muscles)
+    return missing(point_functions(stacked_outputs(node, [n for n in node.name_out() if n in outputs])), directory)
 
 
 def _blockdiag(mapped: ca.MX, block: ca.Sparsity, count: int) -> ca.MX:

@@ -80,12 +80,7 @@ def node_function(model: PitcherModel, muscles: MuscleSet, finite_differences: b
     )
 
 
-# The node outputs the NLP uses (all but the tendon forces, which only the results report).
-USED_OUTPUTS = ("dyn", "act_rate", "rear_pos", "rear_vel", "ball_vel", "foot_vel", "valgus", "contact", "rear_jac_t",
-                "rear_acc")
-
-
-def stacked_outputs(node: ca.Function, names=USED_OUTPUTS, black_box: bool = False) -> ca.Function:
+def stacked_outputs(node: ca.Function, names, black_box: bool = False) -> ca.Function:
     """``node`` with the outputs ``names`` stacked into one column (each output's column-major
     entries, in turn): the node's outputs as one vector y(z), for the NLP's structured derivatives.
     ``black_box``: call ``node`` (MX) instead of inlining its expressions (SX), so that its own

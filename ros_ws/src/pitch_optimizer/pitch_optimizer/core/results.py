@@ -1,53 +1,58 @@
-"""A solved case as plain arrays, and its atomic save to a run directory.
+"""A solved case as the trajectory record (pitch_model.core.trajectory): the one place the
+transcription's block names (q, v, a, u, e, act, tendon, contact, lam) map to the record's.
 
-:func:`trajectory_arrays` gathers, per mesh point, what the trajectory message carries: time
-(s), q, v, a (Appendix A order), actuator controls and torques, excitations, activations,
-tendon forces (N), contact forces (lead heel, lead toe, rear foot; N, world) and the ball's
-position and velocity (world). :func:`save_solution` writes them with the solver summary to
-``solution.npz`` through a temporary file and an atomic rename: a crash mid-write leaves no
-partial file under the final name.
+Per mesh point: time (s), q, v, a (Appendix A order), actuator controls and torques,
+excitations, activations, tendon forces (N), contact forces (lead heel, lead toe, rear foot;
+N, world) and the ball's position and velocity (world, from the model's kinematics).
 """
 from __future__ import annotations
 
+import dataclasses
 import json
-import os
 import pathlib
 
 import numpy as np
+import yaml
 
 from pitch_model.core.actuators import Actuators
 from pitch_model.core.dynamics import forward_kinematics
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
+from pitch_model.core.pitcher_identity import PitcherIdentity
+from pitch_model.core.trajectory import Trajectory
 
 CONTACT_NAMES = ("lead_heel", "lead_toe", "rear_foot")
+DEFAULT_REFERENCE = "published-kinematics fastball"   # the case's reference when no file is given
+SOLUTION_FILE = "solution.npz"
 
 
-def trajectory_arrays(model: PitcherModel, muscles: MuscleSet, result) -> dict:
+def case_yaml(spec, reference: str) -> str:
+    """The resolved case as YAML: every CaseSpec field, then ``reference`` (a file path or
+    :data:`DEFAULT_REFERENCE`)."""
+    plain = json.loads(json.dumps(dataclasses.asdict(spec), default=lambda x: x.tolist() if hasattr(x, "tolist") else str(x)))
+    return yaml.safe_dump({**plain, "reference": reference}, sort_keys=False)
+
+
+def trajectory_record(model: PitcherModel, muscles: MuscleSet, result, run_id: str, request_yaml: str,
+                      case: str, pitcher: PitcherIdentity) -> Trajectory:
+    """The record of a CaseResult (its last step's iterate, converged or not); ``case``: :func:`case_yaml`."""
     sol = result.solution
     actuators = Actuators.of(model)
     M = sol["q"].shape[0]
     ball_pos, _, ball_vel = forward_kinematics(model, model.create_data(), sol["q"], ["ball"], sol["v"])
     contacts = np.concatenate([sol["contact"].reshape(M, 2, 3), sol["lam"][:, None, :]], axis=1)
-    return {
-        "time": sol["time"], "q": sol["q"], "v": sol["v"], "a": sol["a"], "u": sol["u"],
-        "actuator_torques": actuators.torques(sol["u"]), "actuator_names": np.array(actuators.names),
-        "e": sol["e"], "act": sol["act"], "muscle_forces": sol["tendon"],
-        "contact_names": np.array(CONTACT_NAMES), "contact_forces": contacts,
-        "ball_position": ball_pos[:, 0], "ball_velocity": ball_vel[:, 0],
-        "ball_speed": np.linalg.norm(ball_vel[:, 0], axis=1),
-    }
+    return Trajectory.from_flat(
+        run_id=run_id, converged=result.converged, solver_status=result.status, objective=float(sol["objective"]),
+        iterations=result.iterations, wall_time=result.wall_time, request_yaml=request_yaml, case_yaml=case,
+        pitcher=pitcher, coordinate_names=model.names, time=sol["time"], q=sol["q"], v=sol["v"], a=sol["a"],
+        effort=actuators.torques(sol["u"]), actuator_names=actuators.names, actuator_controls=sol["u"],
+        muscle_names=muscles.names, excitations=sol["e"], activations=sol["act"], muscle_forces=sol["tendon"],
+        contact_names=CONTACT_NAMES, contact_forces=contacts, ball_position=ball_pos[:, 0], ball_velocity=ball_vel[:, 0])
 
 
-def save_solution(directory: pathlib.Path, arrays: dict, result, request_yaml: str) -> pathlib.Path:
-    """Write ``directory/solution.npz`` atomically; return the directory."""
+def save_solution(directory: pathlib.Path, record: Trajectory) -> pathlib.Path:
+    """Create the run directory (it must not exist) and write ``solution.npz`` in it atomically;
+    return the directory."""
     directory.mkdir(parents=True, exist_ok=False)
-    summary = {"converged": result.converged, "status": result.status, "iterations": result.iterations,
-               "wall_time": result.wall_time, "objective": float(result.solution["objective"]), "request": request_yaml}
-    partial = directory / "solution.partial.npz"
-    with open(partial, "wb") as stream:
-        np.savez(stream, summary=json.dumps(summary), **arrays)
-        stream.flush()
-        os.fsync(stream.fileno())
-    os.replace(partial, directory / "solution.npz")
+    record.save(directory / SOLUTION_FILE)
     return directory

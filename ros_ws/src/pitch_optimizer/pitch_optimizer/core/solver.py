@@ -11,11 +11,10 @@ built or evaluated, and the only choice with finite differences).
 MUMPS is the linear solver (HSL is not available here). The options are parameters of
 :func:`solve`, not literals.
 
-MUMPS runs on the OpenBLAS that CasADi bundles, which starts a thread per core by default. On
-these 2-core machines a second thread saves 12 % of IPOPT's wall time at 50 intervals and costs
-64 % more CPU, which a second solve or the ROS nodes need (``tests/benchmarks/blas_threads.py``),
-and the thread count changes the rounding, hence the solution: :meth:`Solver.solve` sets
-``SolverOptions.blas_threads`` (1) first, so a case gives the same pitch on any machine.
+MUMPS runs on the OpenBLAS that CasADi bundles, which starts a thread per core by default.
+:meth:`Solver.solve` sets ``SolverOptions.blas_threads`` (1) first: the other cores stay free for
+a second solve or the ROS nodes, and since the thread count changes the rounding, hence the
+solution, a case gives the same pitch on any machine (docs/decisions.md, BLAS threads).
 """
 from __future__ import annotations
 
@@ -116,9 +115,8 @@ def blas_threads() -> int | None:
 class Solver:
     """IPOPT built once for a transcription's NLP, then solved from any transcription of the same
     signature (another target speed, W1-W3 or M_ref: the NLP's parameters). Building assembles the
-    NLP's derivatives from one mesh point's (about 3 s for step 2 at 50 intervals, once the
-    point's derivatives are compiled; the first build of a model compiles them, about 70 s on
-    two cores). ``options.max_wall_time`` is enforced per solve, by the iteration callback,
+    NLP's derivatives from one mesh point's (core.derivatives); the first build of a model compiles
+    them (core.compiled). ``options.max_wall_time`` is enforced per solve, by the iteration callback,
     so a built solver serves any budget. One solve at a time."""
 
     def __init__(self, tr: Transcription, options: SolverOptions = SolverOptions()):

@@ -8,17 +8,15 @@ evaluations per interval for a smoothness the piecewise-linear controls of the p
 
 Mesh over normalized time [0, 1] with the duration tf a variable (free final time). Variables
 per mesh point: q, v, a (accelerations: implicit dynamics), u (actuator controls), e
-(excitations), act (activations), lam (rear-foot constraint force); all scaled to order one.
-The rear foot is held at position, velocity and acceleration level at every point (no drift,
-and no spurious alternating accelerations balanced by the constraint force, which the
-trapezoidal rule would otherwise allow); the levels together over-determine the trapezoidal
-defects, so the position defects carry Posa et al.'s velocity correction J(q_{k+1})^T gamma_k
-(Posa, Kuindersma, Tedrake 2016, ICRA; as Moco does), which vanishes at a consistent solution.
-Units SI.
+(excitations), act (activations), lam (rear-foot constraint force), gamma (the velocity
+correction of the collocation term); all scaled to order one. The objectives, constraints and
+variable bounds are the terms of a declared :class:`~pitch_optimizer.core.problem.Problem`
+(core.terms), assembled here in their declared order. Units SI.
 """
 from __future__ import annotations
 
-import dataclasses
+import functools
+import operator
 
 import casadi as ca
 import numpy as np
@@ -27,58 +25,26 @@ from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 
 from .cache import digest
-from .node_model import USED_OUTPUTS, node_function, stacked_outputs, unstack
+from .node_model import node_function, stacked_outputs, unstack
+from .problem import Problem
+from .terms import MeshPoints
 
 # Variable blocks: name -> (rows, scale). Physical value = scale * NLP variable.
 BLOCKS = (("q", 34, 1.0), ("v", 34, 10.0), ("a", 34, 100.0), ("u", 34, 1.0), ("e", 15, 1.0), ("act", 15, 1.0),
           ("lam", 3, 1000.0), ("gamma", 3, 0.01))
-# Parameters of the predictive NLP (its vector p): a built solver serves every value of them.
-PARAMETERS = ("target_ball_speed", "w1_ball_speed", "w2_foot_speed", "w3_valgus", "valgus_reference")
-
-
-@dataclasses.dataclass(frozen=True)
-class Weights:
-    """Effort weights C_i per actuator (34) and per muscle excitation (15)."""
-
-    actuators: np.ndarray
-    muscles: np.ndarray
-
-
-@dataclasses.dataclass(frozen=True)
-class Goal:
-    """What the solve asks for: predictive (Eq. 1 or 3) or tracking (step 1)."""
-
-    kind: str                                  # "predictive" or "tracking"
-    target_ball_speed: float = 0.0             # m/s
-    w1_ball_speed: float = 15.0
-    w2_foot_speed: float = 5.0
-    w3_valgus: float = 0.0
-    valgus_reference: float = 1.0              # N m, M_ref of Eq. (3)
-    valgus_smoothing: float = 1.0              # N m
-    foot_speed_reference: float = 1.0          # m/s
-    ball_speed_tolerance: float = 1e-4         # m/s
-    foot_speed_tolerance: float = 1e-4         # m/s
-    duration_bounds: tuple[float, float] = (0.4, 1.0)
-    release_cone: float = np.radians(10.0)     # rad, half-angle about +X (home plate) of the release velocity
-    release_lead_foot_load: float = 0.0        # N, least vertical lead-foot ground reaction at release (planted)
-    support_points: int = 0                    # the last mesh points where the feet carry support_load (0: none)
-    support_load: float = 0.0                  # N, least vertical ground reaction of both feet together there
-    elbow_speed_limit: float = np.radians(3000.0)   # rad/s
-    reference_time: np.ndarray | None = None   # tracking: s, and q at those times [n, 34]
-    reference_q: np.ndarray | None = None
 
 
 class Transcription:
-    """The NLP of one goal on a mesh of ``n_intervals``; pack/unpack between arrays and x.
+    """The NLP of one declared ``problem`` on a mesh of ``n_intervals``; pack/unpack between
+    arrays and x.
 
-    A predictive goal's target speed, W1-W3 and M_ref are the NLP's parameters ``p``
-    (``parameter_values``), not constants: transcriptions of one model with the same
-    ``signature`` (mesh, effort weights, everything else of the goal, and whether it has the
-    valgus term) share one NLP, hence one built solver."""
+    The problem's parameters are the NLP's ``p`` (``parameter_values``), not constants:
+    transcriptions of one model with the same ``signature`` (the mesh and the declaration up to
+    its parameters' values) share one NLP, hence one built solver."""
 
-    def __init__(self, model: PitcherModel, muscles: MuscleSet, weights: Weights, goal: Goal, n_intervals: int,
+    def __init__(self, model: PitcherModel, muscles: MuscleSet, problem: Problem, n_intervals: int,
                  finite_differences: bool = False):
-        self.model, self.muscles, self.goal = model, muscles, goal
+        self.model, self.muscles, self.problem = model, muscles, problem
         self.N = n_intervals
         M = n_intervals + 1
         self.M = M
@@ -93,94 +59,37 @@ class Transcription:
             self.slices[name] = (offset, rows)
             mats[name] = scale * ca.reshape(self.x[offset:offset + rows * M], rows, M)
             offset += rows * M
-        predictive = goal.kind == "predictive"
-        self.p = ca.MX.sym("p", len(PARAMETERS) if predictive else 0)
-        self.parameter_values = np.array([getattr(goal, n) for n in PARAMETERS] if predictive else [], float)
-        self.signature = self._signature(weights)
+        self.p = ca.MX.sym("p", len(problem.parameters))
+        self.parameter_values = np.array([v for _, v in problem.parameters], float)
+        self.signature = digest(n_intervals, finite_differences) + problem.key()
         tf = self.x[0]
-        h = tf / n_intervals
         inputs = [mats[name] for name in self.node.name_in()]
         self.node_inputs = ca.vertcat(*inputs)   # z_k in column k: each node's inputs, linear in x
-        # The NLP below is written on symbols Y of the node outputs it uses (node_outputs, one
-        # column per mesh point), then composed with the mapped node function: the same
+        # The NLP below is written on symbols Y of the node outputs its terms read (node_outputs,
+        # one column per mesh point), then composed with the mapped node function: the same
         # expressions serve the NLP and its structured derivatives (core.derivatives).
-        self.node_outputs = stacked_outputs(self.node, USED_OUTPUTS, black_box=finite_differences)
+        names = [n for n in self.node.name_out() if n in problem.outputs]
+        self.node_outputs = stacked_outputs(self.node, names, black_box=finite_differences)
         Y = ca.MX.sym("Y", self.node_outputs.size1_out(0), M)
-        used = dict(zip(USED_OUTPUTS, unstack(self.node, USED_OUTPUTS, Y)))
-        dyn, rate, rear_pos, rear_vel, ball_vel, foot_vel, valgus = (used[n] for n in USED_OUTPUTS[:7])
-        effort = ca.mtimes(ca.DM(weights.actuators).T, mats["u"] ** 2) + ca.mtimes(ca.DM(weights.muscles).T, mats["e"] ** 2)
-        jac_t, rear_acc = used["rear_jac_t"], used["rear_acc"]  # 34 x 3M, 3 x M
-        contact = used["contact"][:, -2:]   # lead heel and toe forces at release, 3 x 2
-
-        def trapz(row):
-            return h * (ca.sum2(row) - 0.5 * (row[:, 0] + row[:, -1]))
-
+        pts = MeshPoints(model, muscles, n_intervals, tf, mats, dict(zip(names, unstack(self.node, names, Y))),
+                         dict(zip([n for n, _ in problem.parameters], ca.vertsplit(self.p))))
         g, lbg, ubg = [], [], []
-
-        def add(expr, lower=0.0, upper=0.0):
-            g.append(ca.vec(expr))
-            n = g[-1].shape[0]
-            lbg.append(np.full(n, lower))
-            ubg.append(np.full(n, upper))
-
-        add(dyn)
-        add(rear_pos * 10.0)
-        add(rear_vel)
-        add(rear_acc / 10.0)
-        correction = ca.horzcat(*[jac_t[:, 3 * (k + 1):3 * (k + 2)] @ mats["gamma"][:, k] for k in range(n_intervals)])
-        for name, rate_of, scale in (("q", mats["v"], 1.0), ("v", mats["a"], 10.0), ("act", rate, 1.0)):
-            X = mats[name]
-            defect = X[:, 1:] - X[:, :-1] - 0.5 * h * (rate_of[:, 1:] + rate_of[:, :-1])
-            add((defect - correction if name == "q" else defect) / scale)
-        cost = trapz(effort)
-        if predictive:
-            ball_speed = ca.sqrt(ca.sumsqr(ball_vel[:, -1]) + 1e-12)
-            foot_speed = ca.sqrt(ca.sumsqr(foot_vel[:, -1]) + 1e-12)
-            target, w1, w2, w3, valgus_reference = ca.vertsplit(self.p)
-            add(ball_speed - target, -goal.ball_speed_tolerance, goal.ball_speed_tolerance)
-            add(ball_vel[0, -1] - np.cos(goal.release_cone) * ball_speed, 0.0, np.inf)   # toward home plate
-            add(ca.sum2(contact[2, :]), goal.release_lead_foot_load, np.inf)             # lead foot planted
-            add(foot_vel[:, -1], -goal.foot_speed_tolerance, goal.foot_speed_tolerance)
-            if goal.support_points:   # beyond the paper: the feet hold the body up at the end
-                feet = used["contact"][2, 0::2] + used["contact"][2, 1::2] + mats["lam"][2, :]   # 1 x M, N
-                add(feet[:, M - goal.support_points:] / model.body_weight, goal.support_load / model.body_weight, np.inf)
-            cost += w1 * ((ball_speed - target) / target) ** 2
-            cost += w2 * (foot_speed / goal.foot_speed_reference) ** 2
-            if goal.w3_valgus:
-                s = goal.valgus_smoothing
-                positive = 0.5 * (valgus + ca.sqrt(valgus ** 2 + s ** 2))
-                cost += w3 / tf * trapz((positive / valgus_reference) ** 2)
-            tf_bounds = goal.duration_bounds
-        else:
-            ref_q = self._reference_on_mesh(goal)
-            err = mats["q"] - ca.DM(ref_q.T)
-            cost += trapz(ca.sum1(err ** 2)) / tf
-            tf_bounds = (float(goal.reference_time[-1]),) * 2
+        for term in problem.constraints:
+            g.append(ca.vec(term.rows(pts)))
+            lower, upper = term.bounds(pts)
+            lbg.append(np.full(g[-1].shape[0], lower))
+            ubg.append(np.full(g[-1].shape[0], upper))
+        cost = functools.reduce(operator.add, [term.cost(pts) for term in problem.objectives])
         self.outer = ca.Function("outer", [self.x, self.p, Y], [cost, ca.vertcat(*g)], ["x", "p", "Y"], ["f", "g"])
         f, g_all = self.outer(self.x, self.p, self.node_outputs.map(M)(*inputs))
         self.nlp = {"x": self.x, "p": self.p, "f": f, "g": g_all}
         self.lbg, self.ubg = np.concatenate(lbg), np.concatenate(ubg)
-        self.lbx, self.ubx = self._bounds(tf_bounds)
+        self.lbx, self.ubx = self._bounds(problem)
         out = self.node.map(M)(*inputs)
         self.outputs = ca.Function("outputs", [self.x, self.p], [tf, *[mats[n] for n, _, _ in BLOCKS], *out, f])
 
-    def _signature(self, weights: Weights) -> str:
-        """Digest of everything the NLP's expressions hold as constants (not its parameters,
-        not its bounds): a built solver of one transcription serves another of equal signature."""
-        goal = self.goal
-        parts = [self.N, self.finite_differences, weights.actuators, weights.muscles, goal.kind == "predictive"]
-        if goal.kind == "predictive":
-            parts += [goal.w3_valgus > 0, goal.valgus_smoothing, goal.foot_speed_reference, goal.release_cone,
-                      goal.support_points]
-        else:
-            parts += [goal.reference_time, goal.reference_q]
-        return digest(*parts)
-
-    def _reference_on_mesh(self, goal: Goal) -> np.ndarray:
-        t = np.linspace(0.0, goal.reference_time[-1], self.M)
-        return np.stack([np.interp(t, goal.reference_time, goal.reference_q[:, j]) for j in range(34)], axis=1)
-
-    def _bounds(self, tf_bounds):
+    def _bounds(self, problem: Problem):
+        """The model's ranges and the control domains, narrowed by the problem's bound terms."""
         m, M = self.model, self.M
         lower = {"q": np.tile(m.lower[:, None], M), "v": np.full((34, M), -np.inf), "a": np.full((34, M), -np.inf),
                  "u": np.full((34, M), -1.0), "e": np.zeros((15, M)), "act": np.zeros((15, M)), "lam": np.full((3, M), -np.inf),
@@ -188,13 +97,10 @@ class Transcription:
         upper = {"q": np.tile(m.upper[:, None], M), "v": np.full((34, M), np.inf), "a": np.full((34, M), np.inf),
                  "u": np.ones((34, M)), "e": np.ones((15, M)), "act": np.ones((15, M)), "lam": np.full((3, M), np.inf),
                  "gamma": np.full((3, M), np.inf)}
-        lower["lam"][2] = 0.0   # the ground pushes the rear foot up, never pulls it down
         lower["gamma"][:, -1] = upper["gamma"][:, -1] = 0.0  # one correction per interval: the last column is unused
-        elbow = m.names.index("elbow_flexion_r")
-        lower["v"][elbow], upper["v"][elbow] = -self.goal.elbow_speed_limit, self.goal.elbow_speed_limit
-        lower["q"][:, 0] = upper["q"][:, 0] = m.initial_pose     # peak lead-knee height
-        lower["v"][:, 0] = upper["v"][:, 0] = 0.0
-        return self.pack(tf_bounds[0], lower), self.pack(tf_bounds[1], upper)
+        for term in problem.bounds:
+            term.apply(m, lower, upper)
+        return self.pack(problem.duration[0], lower), self.pack(problem.duration[1], upper)
 
     def static_guess(self, tf: float) -> np.ndarray:
         """The pitcher held still at the initial pose for ``tf`` s (see :meth:`motion_guess`)."""

@@ -4,8 +4,13 @@
   refused at once, no solve), runs the two-step solve, answers with its summary. One solve at a
   time: a request while busy is answered at once with success=false, "busy" (not queued: a
   queued minutes-long solve would hold its caller's service call open without feedback).
+- The pitcher is the model node's: each request first asks ``<model_prefix>/get_model`` for its
+  identity (height, body mass, data digest) and builds the same PitcherModel here (again only
+  when the identity changed). No model node answering within ``service_timeout`` s, or data
+  files other than this install's, refuse the request with the reason; nothing is solved.
 - ``/pitch/trajectory`` (PitchTrajectory; reliable, transient local, depth 1): every finished
   solve, converged or not; ``converged`` false marks a non-converged one as not a valid pitch.
+  It carries the pitcher's identity and the resolved case (``case_yaml``).
 - ``/pitch/solve_progress`` (SolveProgress): one message per IPOPT iteration.
 - Step 1 (tracking) depends only on the mesh, the reference, the effort weights and the
   tracking tolerance: the node keeps its converged solutions (TrackingCache) and a later
@@ -15,41 +20,51 @@
 Parameters (config/pitch_optimizer.yaml): mesh_intervals, max_iterations, max_wall_time,
 tolerance and hessian_approximation (step 2), tracking_tolerance and
 tracking_hessian_approximation (step 1), output_root, reference_file (a team's own .mot
-or .csv tracking reference; empty: the published-kinematics fastball). Each solve's arrays are also written atomically to
-``<output_root>/<run_id>/solution.npz``.
+or .csv tracking reference, unless the request names one; empty: the published-kinematics
+fastball), model_prefix, service_timeout (s). Each solve's record is also written atomically to
+``<output_root>/<run_id>/solution.npz`` (pitch_model.core.trajectory).
 """
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import pathlib
 import threading
 
 import yaml
-from builtin_interfaces.msg import Duration
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import Header
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from pitch_interfaces.msg import PitchTrajectory, SolveProgress
-from pitch_interfaces.srv import SolveCase
+from pitch_interfaces.srv import GetModel, SolveCase
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
+from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.core.share import default_output_root
-from pitch_model.node.model_node import as_float64
-from pitch_model.node.spin import spin
+from pitch_model.node.ros_common import LATCHED, ServiceCallError, call_and_wait, set_fields, spin
 from pitch_optimizer.core.cases import RequestError, resolve
 from pitch_optimizer.core.compiled import compiler, default_cache_directory
 from pitch_optimizer.core.derivatives import uncompiled
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
-from pitch_optimizer.core.reference import default_reference, load_reference
-from pitch_optimizer.core.results import save_solution, trajectory_arrays
+from pitch_optimizer.core.motion_files import load_reference
+from pitch_optimizer.core.reference import default_reference
+from pitch_optimizer.core.results import DEFAULT_REFERENCE, case_yaml, save_solution, trajectory_record
 from pitch_optimizer.core.solver import HESSIAN_APPROXIMATIONS
 
-TRAJECTORY_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 OVERRIDES = ("target_ball_speed", "w1_ball_speed", "w2_foot_speed", "w3_valgus", "c_shoulder_rotation",
              "support_fraction", "mesh_intervals", "max_iterations", "max_wall_time")
+
+
+@dataclasses.dataclass
+class _Pitcher:
+    """The model node's pitcher as built here, with the caches that belong to it."""
+    identity: PitcherIdentity
+    model: PitcherModel
+    muscles: MuscleSet
+    references: dict = dataclasses.field(default_factory=dict)        # label -> ReferenceMotion
+    tracking_cache: TrackingCache = dataclasses.field(default_factory=TrackingCache)
+    solvers: SolverCache = dataclasses.field(default_factory=SolverCache)
 
 
 class PitchOptimizerNode(Node):
@@ -63,28 +78,22 @@ class PitchOptimizerNode(Node):
         self.declare_parameter("hessian_approximation", "exact")
         self.declare_parameter("tracking_hessian_approximation", "limited-memory")
         self.declare_parameter("output_root", "")
-        self.declare_parameter("height", 1.905)
-        self.declare_parameter("body_mass", 97.5)
         self.declare_parameter("reference_file", "")
+        self.declare_parameter("model_prefix", "/pitch_model")
+        self.declare_parameter("service_timeout", 10.0)
         for name in ("hessian_approximation", "tracking_hessian_approximation"):
             if self.get_parameter(name).value not in HESSIAN_APPROXIMATIONS:
                 raise ValueError(f"parameter {name} must be one of {HESSIAN_APPROXIMATIONS}")
-        self.model = PitcherModel.build(self.get_parameter("height").value, self.get_parameter("body_mass").value)
-        self.muscles = MuscleSet.build(self.model)
-        path = self.get_parameter("reference_file").value
-        self.reference = load_reference(path, self.model) if path else default_reference(self.model)
         self._busy = threading.Lock()
-        self.tracking_cache = TrackingCache()   # step 1 is the same for every case on one mesh
-        self.solvers = SolverCache()            # and so are the NLPs, up to their parameters
-        self.trajectory_pub = self.create_publisher(PitchTrajectory, "/pitch/trajectory", TRAJECTORY_QOS)
+        self._pitcher: _Pitcher | None = None     # built on the first request, from the model node's
+        self._queries = ReentrantCallbackGroup()
+        self._get_model = self.create_client(GetModel, f"{self.get_parameter('model_prefix').value}/get_model",
+                                             callback_group=self._queries)
+        self.trajectory_pub = self.create_publisher(PitchTrajectory, "/pitch/trajectory", LATCHED)
         self.progress_pub = self.create_publisher(SolveProgress, "/pitch/solve_progress", 10)
         self.create_service(SolveCase, "/solve_case", self.on_solve_case, callback_group=ReentrantCallbackGroup())
-        directory = default_cache_directory()
         if compiler() is None:
             self.get_logger().info("no C compiler: the NLP's derivatives run in CasADi's virtual machine")
-        elif uncompiled(self.model, self.muscles, directory):
-            self.get_logger().info(f"the first solve compiles this model's derivatives into {directory} "
-                                   "(about a minute on two cores, once)")
         self.get_logger().info("ready: /solve_case")
 
     def _defaults(self) -> dict:
@@ -94,21 +103,64 @@ class PitchOptimizerNode(Node):
         try:
             spec = resolve(int(request.case_id), {k: getattr(request, k) for k in OVERRIDES}, self._defaults())
         except RequestError as error:
-            response.success, response.message = False, f"refused: {error}"
-            self.get_logger().warning(response.message)
-            return response
+            return self._refuse(response, str(error))
         if not self._busy.acquire(blocking=False):
             response.success, response.message = False, "busy: a solve is running; try again when it ends"
             return response
         try:
-            return self._solve(spec, request, response)
+            pitcher = self._model_pitcher()
+            reference, label = self._reference(pitcher, request.reference_file or self.get_parameter("reference_file").value)
+            return self._solve(spec, request, response, pitcher, reference, label)
+        except RequestError as error:
+            return self._refuse(response, str(error))
         finally:
             self._busy.release()
 
-    def _solve(self, spec, request, response):
+    def _refuse(self, response, reason: str):
+        response.success, response.message = False, f"refused: {reason}"
+        self.get_logger().warning(response.message)
+        return response
+
+    # --- the pitcher and the reference -------------------------------------------------------
+    def _model_pitcher(self) -> _Pitcher:
+        """The model node's pitcher, built here (again only if its identity changed)."""
+        try:
+            answer = call_and_wait(self._get_model, GetModel.Request(), self.get_parameter("service_timeout").value)
+        except ServiceCallError as error:
+            raise RequestError(f"no pitcher: the model node {error}") from error
+        if not answer.success:
+            raise RequestError(f"no pitcher: {self._get_model.srv_name} refused: {answer.message}")
+        theirs = PitcherIdentity.from_fields(answer)
+        if self._pitcher is None or not self._pitcher.identity.same_as(theirs):
+            model = PitcherModel.build(theirs.height, theirs.body_mass)
+            ours = PitcherIdentity.of(model)
+            if not ours.same_as(theirs):
+                raise RequestError(f"the model node's pitcher ({theirs}) is not the one this optimizer builds from "
+                                   f"its data files ({ours}): run both from the same install and data")
+            self._pitcher = _Pitcher(ours, model, MuscleSet.build(model))
+            self.get_logger().info(f"pitcher {ours} (from {self._get_model.srv_name})")
+            directory = default_cache_directory()
+            if compiler() is not None and uncompiled(model, self._pitcher.muscles, directory):
+                self.get_logger().info(f"this solve first compiles the pitcher's derivatives into {directory} "
+                                       "(about a minute on two cores, once)")
+        return self._pitcher
+
+    def _reference(self, pitcher: _Pitcher, path: str):
+        """(ReferenceMotion, label): the file's (label: its absolute path) or the default."""
+        label = str(pathlib.Path(path).expanduser().resolve()) if path else DEFAULT_REFERENCE
+        if label not in pitcher.references:
+            try:
+                pitcher.references[label] = (load_reference(label, pitcher.model) if path
+                                             else default_reference(pitcher.model))
+            except (OSError, ValueError) as error:
+                raise RequestError(f"reference_file {path!r}: {error}") from error
+        return pitcher.references[label], label
+
+    # --- one solve ---------------------------------------------------------------------------
+    def _solve(self, spec, request, response, pitcher: _Pitcher, reference, label: str):
         run_id = datetime.datetime.now(datetime.timezone.utc).strftime("%Y%m%dT%H%M%S%fZ") + f"-case{spec.case_id}"
         self.get_logger().info(f"{run_id}: case {spec.case_id} ({spec.name}), {spec.target_ball_speed} m/s, "
-                               f"{spec.mesh_intervals} intervals")
+                               f"{spec.mesh_intervals} intervals, reference {label}")
 
         def report(progress):
             if not self.context.ok():   # shut down (Ctrl-C) mid-solve: stop IPOPT at this iteration
@@ -121,63 +173,35 @@ class PitchOptimizerNode(Node):
             return True
 
         result = solve_case(
-            self.model, self.muscles, spec, self.reference, report, self.get_parameter("tolerance").value,
-            cache=self.tracking_cache, tracking_tolerance=self.get_parameter("tracking_tolerance").value,
+            pitcher.model, pitcher.muscles, spec, reference, report, self.get_parameter("tolerance").value,
+            cache=pitcher.tracking_cache, tracking_tolerance=self.get_parameter("tracking_tolerance").value,
             tracking_hessian_approximation=self.get_parameter("tracking_hessian_approximation").value,
-            hessian_approximation=self.get_parameter("hessian_approximation").value, solvers=self.solvers)
-        arrays = trajectory_arrays(self.model, self.muscles, result)
-        request_yaml = yaml.safe_dump({"case_id": spec.case_id, **{k: getattr(request, k) for k in OVERRIDES}})
-        root = self.get_parameter("output_root").value or default_output_root()
-        directory = save_solution(pathlib.Path(root) / run_id, arrays, result, request_yaml)
+            hessian_approximation=self.get_parameter("hessian_approximation").value, solvers=pitcher.solvers)
+        request_yaml = yaml.safe_dump({"case_id": spec.case_id, **{k: getattr(request, k) for k in OVERRIDES},
+                                       "reference_file": request.reference_file})
+        record = trajectory_record(pitcher.model, pitcher.muscles, result, run_id, request_yaml,
+                                   case_yaml(spec, label), pitcher.identity)
+        root = pathlib.Path(self.get_parameter("output_root").value or default_output_root()).resolve()
+        directory = save_solution(root / run_id, record)
+        response.run_id, response.output_directory, response.solver_status = run_id, str(directory), result.status
         if not self.context.ok():
-            response.success, response.solver_status = False, result.status
+            response.success = False
             response.message = f"interrupted ({result.status}): kept, marked not converged, in {directory}"
             self.get_logger().warning(f"{run_id}: {response.message}")
             return response
-        header = Header(stamp=self.get_clock().now().to_msg(), frame_id="world")
-        self.trajectory_pub.publish(trajectory_message(
-            header, run_id, result.converged, result.status, result.solution["objective"], result.iterations,
-            result.wall_time, request_yaml, self.model.names, self.muscles.names, arrays))
+        self.trajectory_pub.publish(set_fields(PitchTrajectory(), record.message_fields(self.get_clock().now().nanoseconds)))
         response.success = result.converged
-        response.solver_status = result.status
-        response.achieved_ball_speed = float(arrays["ball_speed"][-1])
-        response.motion_duration = float(arrays["time"][-1])
-        response.objective = float(result.solution["objective"])
-        response.iterations = result.iterations
-        response.wall_time = result.wall_time
-        response.run_id = run_id
-        response.output_directory = str(directory)
+        response.achieved_ball_speed = float(record.ball_speed[-1])
+        response.motion_duration = float(record.time[-1])
+        response.objective = record.objective
+        response.iterations = record.iterations
+        response.wall_time = record.wall_time
         verdict = "converged" if result.converged else "NOT converged: not a valid pitch"
         response.message = f"{verdict} ({result.status}); ball {response.achieved_ball_speed:.2f} m/s in {response.motion_duration:.3f} s"
         if result.tracking_reused:
             response.message += "; step 1 (tracking) reused from an earlier solve on this mesh"
         self.get_logger().info(f"{run_id}: {response.message}")
         return response
-
-
-def trajectory_message(header: Header, run_id: str, converged: bool, status: str, objective: float, iterations: int,
-                       wall_time: float, request_yaml: str, coordinate_names, muscle_names, arrays: dict) -> PitchTrajectory:
-    """The PitchTrajectory of a solve's arrays (keys of pitch_optimizer.core.results.trajectory_arrays)."""
-    msg = PitchTrajectory(header=header, run_id=run_id, converged=converged, solver_status=status,
-                          objective=float(objective), iterations=int(iterations), wall_time=float(wall_time),
-                          request_yaml=request_yaml)
-    joints = JointTrajectory(joint_names=list(coordinate_names))
-    for k, t in enumerate(arrays["time"]):
-        sec = int(t)
-        joints.points.append(JointTrajectoryPoint(
-            positions=as_float64(arrays["q"][k]), velocities=as_float64(arrays["v"][k]),
-            accelerations=as_float64(arrays["a"][k]), effort=as_float64(arrays["actuator_torques"][k]),
-            time_from_start=Duration(sec=sec, nanosec=int(round((t - sec) * 1e9)))))
-    msg.joints = joints
-    msg.actuator_names = [str(n) for n in arrays["actuator_names"]]
-    msg.actuator_controls = as_float64(arrays["u"])
-    msg.muscle_names = list(muscle_names)
-    msg.excitations, msg.activations = as_float64(arrays["e"]), as_float64(arrays["act"])
-    msg.muscle_forces = as_float64(arrays["muscle_forces"])
-    msg.contact_names = [str(n) for n in arrays["contact_names"]]
-    msg.contact_forces = as_float64(arrays["contact_forces"])
-    msg.ball_position, msg.ball_velocity = as_float64(arrays["ball_position"]), as_float64(arrays["ball_velocity"])
-    return msg
 
 
 def main(args=None):

@@ -4,50 +4,61 @@
 
 Calls ``/solve_case`` on a graph that is already running, shows the IPOPT iterations from
 ``/pitch/solve_progress`` while it solves, then prints the answer and, when an analysis node
-is running, the elbow results of the same run from ``/pitch/ucl_load``.
+is running, the elbow results of the same run from ``/pitch/ucl_load``. ``--height``/``--mass``
+check the running model node's pitcher (the solve is refused when it is another);
+``--reference`` fills the request's ``reference_file``.
+Exit code: 0 converged (and analysed, with ``--require-analysis``), 1 otherwise, 130 on Ctrl-C.
 """
 from __future__ import annotations
 
 import argparse
+import json
+import math
+import pathlib
 import sys
 import threading
 import time
 
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.utilities import remove_ros_args
 
 from pitch_interfaces.msg import SolveProgress, UclLoad
-from pitch_interfaces.srv import SolveCase
-from pitch_model.node.spin import spin_in_background
+from pitch_interfaces.srv import GetModel, SolveCase
+from pitch_model.node.ros_common import LATCHED, ServiceCallError, call, client_node
+from pitch_optimizer.core.request_options import OPTIONS, add_pitcher_arguments, add_request_arguments
 
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-OPTIONS = {  # option -> SolveCase request field (0 = the case's default)
-    "speed": "target_ball_speed", "w1": "w1_ball_speed", "w2": "w2_foot_speed", "w3": "w3_valgus",
-    "c_shoulder": "c_shoulder_rotation", "support": "support_fraction", "mesh": "mesh_intervals", "max_iterations": "max_iterations",
-    "max_wall_time": "max_wall_time",
-}
+__all__ = ["add_request_arguments", "check_pitcher", "report", "request_of", "solve"]
 
 
-def add_request_arguments(parser: argparse.ArgumentParser, several_cases: bool = False) -> None:
-    """The SolveCase fields as options; ``several_cases``: --case takes a list (solved in turn)."""
-    if several_cases:
-        parser.add_argument("--case", type=int, nargs="+", default=[1], help="cases to solve in turn: 1, 2, 3 (the paper's) or 0 (custom, needs --speed)")
-    else:
-        parser.add_argument("--case", type=int, default=1, help="1, 2, 3 (the paper's cases) or 0 (custom, needs --speed)")
-    parser.add_argument("--speed", type=float, default=0.0, help="target ball speed, m/s")
-    for name in ("w1", "w2", "w3", "c_shoulder"):
-        parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=float, default=0.0, help=f"cost weight {OPTIONS[name]}")
-    parser.add_argument("--support", type=float, default=0.0,
-                        help="beyond the paper: the feet carry >= 1 body weight over this last share of the motion (0.2: the last fifth)")
-    parser.add_argument("--mesh", type=int, default=0, help="mesh intervals")
-    parser.add_argument("--max-iterations", type=int, default=0, help="IPOPT iterations per step")
-    parser.add_argument("--max-wall-time", type=float, default=0.0, help="s, both steps")
+class PitcherMismatch(RuntimeError):
+    """The running model node's pitcher is not the one asked for."""
 
 
 def request_of(args: argparse.Namespace, case: int | None = None) -> SolveCase.Request:
-    """The request of the parsed options, for ``case`` if given (else ``args.case``)."""
+    """The request of the parsed options, for ``case`` if given (else ``args.case``); a
+    ``--reference`` path is made absolute (the optimizer may run in another directory)."""
     case = args.case if case is None else case
-    return SolveCase.Request(case_id=case, **{field: getattr(args, option) for option, field in OPTIONS.items()})
+    request = SolveCase.Request(case_id=case, **{field: getattr(args, option) for option, field in OPTIONS.items()})
+    if getattr(args, "reference", ""):
+        request.reference_file = str(pathlib.Path(args.reference).expanduser().resolve())
+    return request
+
+
+def check_pitcher(node: Node, height: float | None, mass: float | None, model_prefix: str, timeout: float) -> None:
+    """Raise :class:`PitcherMismatch` if the model node at ``model_prefix`` has another height
+    (m) or body mass (kg) than the given ones (None: not checked)."""
+    if height is None and mass is None:
+        return
+    try:
+        model = call(node, GetModel, f"{model_prefix}/get_model", GetModel.Request(), timeout)
+    except ServiceCallError as error:
+        raise PitcherMismatch(f"cannot check the pitcher: {error} (is the pitch_model node running?)") from error
+    asked = (model.height if height is None else height, model.body_mass if mass is None else mass)
+    if not all(math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-12) for a, b in zip(asked, (model.height, model.body_mass))):
+        raise PitcherMismatch(
+            f"refused: the running model node ({model_prefix}) has the pitcher {model.height:g} m, {model.body_mass:g} kg; "
+            f"asked for {asked[0]:g} m, {asked[1]:g} kg. Restart it with "
+            f"--ros-args -p height:={asked[0]:g} -p body_mass:={asked[1]:g} (the optimizer takes its pitcher from it)")
 
 
 class ProgressPrinter:
@@ -66,9 +77,11 @@ class ProgressPrinter:
         self.out.flush()
 
 
-def solve(node: Node, request: SolveCase.Request, analysis_timeout: float = 120.0, out=sys.stdout):
+def solve(node: Node, request: SolveCase.Request, analysis_timeout: float = 120.0, out=sys.stdout,
+          service_timeout: float = 30.0):
     """Call /solve_case from ``node`` (spun by an executor in another thread), printing
-    progress; return (response, UclLoad of the run or None)."""
+    progress; return (response, UclLoad of the run or None). Waits ``service_timeout`` s for
+    the service to appear and ``analysis_timeout`` s for the analysis after the solve."""
     printer = ProgressPrinter(out)
     results: dict[str, UclLoad] = {}
     analysed = threading.Condition()
@@ -82,8 +95,10 @@ def solve(node: Node, request: SolveCase.Request, analysis_timeout: float = 120.
     ucl = node.create_subscription(UclLoad, "/pitch/ucl_load", on_ucl, LATCHED)
     client = node.create_client(SolveCase, "/solve_case")
     try:
-        if not client.wait_for_service(timeout_sec=30.0):
-            raise RuntimeError("/solve_case is not available: is the pitch_optimizer node running?")
+        if not client.wait_for_service(timeout_sec=service_timeout):
+            if not node.context.ok():
+                raise KeyboardInterrupt("ROS was shut down while waiting for /solve_case")
+            raise ServiceCallError(f"/solve_case is not available within {service_timeout} s: is the pitch_optimizer node running?")
         future = client.call_async(request)
         done = threading.Event()
         future.add_done_callback(lambda _: done.set())
@@ -124,30 +139,39 @@ def report(response: SolveCase.Response, ucl: UclLoad | None) -> str:
     return "\n".join(lines)
 
 
-def main(args=None):
-    import rclpy
-    from rclpy.executors import MultiThreadedExecutor
+def write_result(path: str, response: SolveCase.Response, ucl: UclLoad | None) -> None:
+    """The outcome as JSON for a calling program: the response's run fields and the analysis's."""
+    analysis = None if ucl is None else {"valid": ucl.valid, "message": ucl.message, "output_directory": ucl.output_directory}
+    pathlib.Path(path).write_text(json.dumps({
+        "success": response.success, "message": response.message, "run_id": response.run_id,
+        "output_directory": response.output_directory, "analysis": analysis}, indent=2))
 
+
+def main(args=None):
     parser = argparse.ArgumentParser(prog="solve", description=__doc__.splitlines()[0])
     add_request_arguments(parser)
+    add_pitcher_arguments(parser, "check")
+    parser.add_argument("--model-prefix", default="/pitch_model", help="the model node whose pitcher --height/--mass check")
+    parser.add_argument("--service-timeout", type=float, default=30.0, help="s to wait for /solve_case to appear")
     parser.add_argument("--analysis-timeout", type=float, default=120.0, help="s to wait for /pitch/ucl_load after the solve")
-    ros_args = rclpy.utilities.remove_ros_args(args if args is not None else sys.argv)[1:]
-    options = parser.parse_args(ros_args)
-    rclpy.init(args=args)
-    node = Node("pitch_solve_client")
-    executor = MultiThreadedExecutor()
-    executor.add_node(node)
-    spin_in_background(executor)
+    parser.add_argument("--require-analysis", action="store_true", help="exit 1 unless the run was also analysed")
+    parser.add_argument("--result-file", default="", help="also write the outcome as JSON to this file")
+    argv = args if args is not None else sys.argv
+    options = parser.parse_args(remove_ros_args(argv)[1:])
+    code = 1
     try:
-        response, ucl = solve(node, request_of(options), options.analysis_timeout)
-        print(report(response, ucl))
-        code = 0 if response.success else 1
+        with client_node("pitch_solve_client", argv) as node:
+            check_pitcher(node, options.height, options.mass, options.model_prefix, options.service_timeout)
+            response, ucl = solve(node, request_of(options), options.analysis_timeout, service_timeout=options.service_timeout)
+            print(report(response, ucl), flush=True)
+            if options.result_file:
+                write_result(options.result_file, response, ucl)
+            analysed = ucl is not None and ucl.valid
+            code = 0 if response.success and (analysed or not options.require_analysis) else 1
+    except (PitcherMismatch, ServiceCallError) as error:
+        print(error, file=sys.stderr)
     except KeyboardInterrupt:
         code = 130
-    finally:
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
     sys.exit(code)
 
 

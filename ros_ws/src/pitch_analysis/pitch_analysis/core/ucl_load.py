@@ -1,0 +1,18 @@
+"""The ``pitch_interfaces/msg/UclLoad`` message of an analysed pitch, as a plain dict: the one
+mapping both the analysis node (through ros_common.set_fields) and the MCAP recording use."""
+from __future__ import annotations
+
+import numpy as np
+
+from .analysis import UCL_LOAD_SCALARS, UCL_LOAD_SERIES, PitchAnalysis
+
+
+def ucl_load_fields(analysis: PitchAnalysis, output_directory: str, message: str) -> dict:
+    """Every UclLoad field but the header: the full result, ``valid`` true, ``message`` (the
+    headline, and any note), ``output_directory`` (absolute run directory, or empty)."""
+    series = {name: np.asarray(getattr(analysis, name), dtype=float).tolist() for name in UCL_LOAD_SERIES}
+    scalars = {name: float(getattr(analysis, name)) for name in UCL_LOAD_SCALARS}
+    return {"run_id": analysis.run_id, "valid": True, "converged": bool(analysis.converged), "message": message,
+            "output_directory": output_directory, **series, **scalars, "muscle_names": list(analysis.muscle_names),
+            "peak_activation": np.asarray(analysis.peak_activation, dtype=float).tolist(),
+            "peak_activation_progress": np.asarray(analysis.peak_activation_progress, dtype=float).tolist()}

@@ -1,0 +1,144 @@
+"""The ROS plumbing every node and client of the project shares.
+
+- :data:`LATCHED`: the QoS of the topics a late subscriber must still receive (the last message kept).
+- :func:`spin`: a node's entry point (init, spin until Ctrl-C or shutdown, clean up).
+- :func:`client_node`: the init / client node / background spin / shutdown sequence of the clients.
+- :func:`call_and_wait`, :func:`call`: a blocking service call from a node another thread spins.
+- :func:`as_float64`: a numpy array as a ``float64[]`` message field.
+- :func:`set_fields`: an rclpy message filled from a plain nested dict of its fields.
+- :func:`check_ament_prefix`: the pip route's environment is complete (else: what to source).
+"""
+from __future__ import annotations
+
+import array
+import contextlib
+import importlib
+import os
+import pathlib
+import sys
+import threading
+
+import numpy as np
+import rclpy
+from rclpy._rclpy_pybind11 import RCLError
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def as_float64(values: np.ndarray) -> array.array:
+    """A numpy array as the ``array('d')`` that rclpy takes for float64[] without copying per item."""
+    out = array.array("d")
+    out.frombytes(np.ascontiguousarray(values, dtype=np.float64).tobytes())
+    return out
+
+
+def check_ament_prefix() -> None:
+    """Exit with what to source if this interpreter's prefix holds an ament index (the pip
+    route: the ROS 2 wheels install their share/ there) that AMENT_PREFIX_PATH does not list;
+    message definitions, looked up there, would then be missing."""
+    index = pathlib.Path(sys.prefix) / "share" / "ament_index" / "resource_index" / "packages"
+    listed = [os.path.realpath(p) for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    if index.is_dir() and os.path.realpath(sys.prefix) not in listed:
+        raise SystemExit(
+            f"incomplete environment: AMENT_PREFIX_PATH does not list {sys.prefix}, where the pip-installed ROS 2 "
+            "packages keep their message definitions. Start this from ./scripts/shell, or source "
+            "scripts/setup_env.sh (not only the venv and ros_ws/install/setup.bash).")
+
+
+def spin(node_class, args=None, multithreaded: bool = False) -> None:
+    """Run one node of ``node_class`` (multi-threaded if its callbacks must overlap)."""
+    check_ament_prefix()
+    rclpy.init(args=args)
+    node = node_class()
+    executor = MultiThreadedExecutor() if multithreaded else SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def spin_in_background(executor) -> threading.Thread:
+    """Spin ``executor`` in a daemon thread that ends quietly when Ctrl-C shuts ROS down."""
+    def run():
+        try:
+            executor.spin()
+        except (ExternalShutdownException, RCLError):
+            pass   # the context was shut down under the executor: the main thread handles it
+
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+    return thread
+
+
+@contextlib.contextmanager
+def client_node(name: str, args=None, node_classes=()):
+    """Init ROS with ``args`` (argv, ROS arguments included), make a client node ``name`` and
+    one node of each of ``node_classes``, spin them all in a background thread and yield the
+    client; on leaving, stop the executor, destroy the nodes and shut ROS down."""
+    check_ament_prefix()
+    rclpy.init(args=args)
+    executor = MultiThreadedExecutor()
+    nodes = [node_class() for node_class in node_classes]
+    client = Node(name)
+    for node in [*nodes, client]:
+        executor.add_node(node)
+    thread = spin_in_background(executor)
+    try:
+        yield client
+    finally:
+        executor.shutdown()
+        thread.join(timeout=10.0)   # a spin thread still in rcl at exit aborts the process (std::terminate)
+        for node in [*nodes, client]:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+class ServiceCallError(RuntimeError):
+    """The service is not available, or did not answer in time."""
+
+
+def call_and_wait(client, request, timeout: float):
+    """Send ``request`` through ``client`` and return the answer; raises :class:`ServiceCallError`."""
+    if not client.wait_for_service(timeout_sec=timeout):
+        raise ServiceCallError(f"service {client.srv_name} not available within {timeout} s")
+    future = client.call_async(request)
+    done = threading.Event()
+    future.add_done_callback(lambda _: done.set())
+    if not done.wait(timeout):
+        raise ServiceCallError(f"service {client.srv_name} did not answer within {timeout} s")
+    return future.result()
+
+
+def call(node: Node, srv_type, name: str, request, timeout: float = 30.0):
+    """Call service ``name`` of type ``srv_type`` from ``node`` and wait for the answer."""
+    client = node.create_client(srv_type, name)
+    try:
+        return call_and_wait(client, request, timeout)
+    finally:
+        node.destroy_client(client)
+
+
+def set_fields(message, fields: dict):
+    """Fill the rclpy ``message`` from ``fields`` (its field names; a nested message as a dict, a
+    sequence of messages as a list of dicts, float64[] as a list) and return it."""
+    slots = dict(zip(message.get_fields_and_field_types(), message.SLOT_TYPES))
+    for name, value in fields.items():
+        kind = getattr(slots[name], "value_type", None)
+        if isinstance(value, dict):
+            set_fields(getattr(message, name), value)
+        elif hasattr(kind, "namespaces"):
+            element = getattr(importlib.import_module(".".join(kind.namespaces)), kind.name)
+            setattr(message, name, [set_fields(element(), item) for item in value])
+        elif getattr(kind, "typename", None) == "double":
+            setattr(message, name, as_float64(value))
+        else:
+            setattr(message, name, value)
+    return message

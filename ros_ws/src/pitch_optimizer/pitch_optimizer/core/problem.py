@@ -1,0 +1,129 @@
+"""One step of a formulation as a declaration: its named terms, read from ``data/cases.yaml``.
+
+``formulations.<name>.<step>`` lists the step's ``objectives``, ``constraints`` and ``bounds``
+(entries ``{term: <name>, <field>: <value>}``, or the bare name; nested lists are flattened),
+its ``duration`` bounds and the ``parameters`` of its NLP. A string value names an NLP parameter
+(if the step lists it) or a case value (cases.py :meth:`CaseSpec.values`, plus what the pipeline
+adds: the reference motion, M_ref), except in a term's ``str`` fields (coordinate names); an entry with ``when: <value name>`` is left out where that
+value is 0. :func:`declare` returns the :class:`Problem` that core.transcription assembles.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+
+import numpy as np
+
+from .cache import digest
+from .cases import load_cases
+from .terms import TERMS, Bound, Constraint, Objective, Parameter, Term
+
+KINDS = (("objectives", Objective), ("constraints", Constraint), ("bounds", Bound))
+
+
+class DeclarationError(ValueError):
+    """A formulation entry that names no term, a field the term lacks or a value nobody gives."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Problem:
+    """One step's NLP: terms in declaration order (the constraint rows and the cost follow it)."""
+
+    name: str                                   # "<formulation>/<step>"
+    duration: tuple[float, float]               # s, bounds of the motion's duration tf
+    parameters: tuple[tuple[str, float], ...]   # the NLP's parameters p, in order, with their values
+    objectives: tuple[Objective, ...]
+    constraints: tuple[Constraint, ...]
+    bounds: tuple[Bound, ...]
+    outputs: tuple[str, ...]                    # node outputs the formulation's terms read
+
+    @property
+    def terms(self) -> tuple[Term, ...]:
+        return (*self.objectives, *self.constraints, *self.bounds)
+
+    def without(self, name: str) -> "Problem":
+        """The same problem without the terms called ``name``."""
+        return dataclasses.replace(self, **{kind: tuple(t for t in getattr(self, kind) if t.name != name)
+                                            for kind, _ in KINDS})
+
+    def has(self, name: str) -> bool:
+        return any(t.name == name for t in self.terms)
+
+    def key(self) -> str:
+        """Digest of everything the declaration holds except the parameters' values."""
+        sha = hashlib.sha256(repr((self.name, self.duration, [n for n, _ in self.parameters], self.outputs)).encode())
+        for t in self.terms:
+            sha.update(t.name.encode())
+            for field in dataclasses.fields(t):
+                value = getattr(t, field.name)
+                sha.update(field.name.encode())
+                sha.update((digest(value) if isinstance(value, np.ndarray) else repr(value)).encode())
+        return sha.hexdigest()
+
+
+def _entries(entries):
+    for entry in entries or ():
+        if isinstance(entry, list):
+            yield from _entries(entry)
+        else:
+            yield {"term": entry} if isinstance(entry, str) else dict(entry)
+
+
+def formulation_outputs(formulation: dict) -> tuple[str, ...]:
+    """The node outputs read by any term of any step of ``formulation`` (names, unordered)."""
+    names = set()
+    for step in formulation.values():
+        for kind, _ in KINDS:
+            for entry in _entries(step.get(kind)):
+                names.update(_term_class(entry["term"]).outputs)
+    return tuple(sorted(names))
+
+
+def _term_class(name: str) -> type:
+    if name not in TERMS:
+        raise DeclarationError(f"no term named {name!r}; the terms are {sorted(TERMS)}")
+    return TERMS[name]
+
+
+def declare(step: str, values: dict, formulation: str = "paper", cases: dict | None = None) -> Problem:
+    """The ``step`` ("tracking" or "predictive") of ``formulation`` with ``values`` (name -> value)."""
+    formulations = (cases or load_cases())["formulations"]
+    if formulation not in formulations:
+        raise DeclarationError(f"no formulation named {formulation!r}; there are {sorted(formulations)}")
+    declaration = formulations[formulation][step]
+    parameters = tuple(declaration.get("parameters", ()))
+    where = f"formulation {formulation}, step {step}"
+
+    def value(v):
+        if isinstance(v, str):
+            if v in parameters:
+                return Parameter(v)
+            if v not in values:
+                raise DeclarationError(f"{where}: no value named {v!r}")
+            return value(values[v])
+        if isinstance(v, dict):
+            return tuple((k, value(x)) for k, x in v.items())
+        if isinstance(v, list):
+            return tuple(value(x) for x in v)
+        return v
+
+    built = {}
+    for kind, base in KINDS:
+        terms = []
+        for entry in _entries(declaration.get(kind)):
+            cls = _term_class(entry.pop("term"))
+            if not issubclass(cls, base):
+                raise DeclarationError(f"{where}: {cls.name} is not one of the {kind}")
+            when = entry.pop("when", None)
+            if when is not None and not values[when]:
+                continue
+            literal = {f.name for f in dataclasses.fields(cls) if f.type == "str"}   # names, not values
+            try:
+                terms.append(cls(**{k: v if k in literal else value(v) for k, v in entry.items()}))
+            except TypeError as error:
+                raise DeclarationError(f"{where}, term {cls.name}: {error}") from error
+        built[kind] = tuple(terms)
+    lower, upper = value(declaration["duration"])
+    return Problem(name=f"{formulation}/{step}", duration=(float(lower), float(upper)),
+                   parameters=tuple((n, float(value(values[n]))) for n in parameters),
+                   outputs=formulation_outputs(formulations[formulation]), **built)

@@ -1,0 +1,46 @@
+"""The command-line options of a solve request, shared by the ``solve`` client and the main job.
+
+Each request option is one field of the SolveCase request (pitch_interfaces/srv/SolveCase.srv;
+0 keeps the case's value); the pitcher options choose or check the model node's pitcher.
+"""
+from __future__ import annotations
+
+import argparse
+
+OPTIONS = {  # option -> SolveCase request field (0 = the case's default)
+    "speed": "target_ball_speed", "w1": "w1_ball_speed", "w2": "w2_foot_speed", "w3": "w3_valgus",
+    "c_shoulder": "c_shoulder_rotation", "support": "support_fraction", "mesh": "mesh_intervals", "max_iterations": "max_iterations",
+    "max_wall_time": "max_wall_time",
+}
+
+
+def add_request_arguments(parser: argparse.ArgumentParser, several_cases: bool = False) -> None:
+    """The SolveCase fields as options; ``several_cases``: --case takes a list (solved in turn)."""
+    if several_cases:
+        parser.add_argument("--case", type=int, nargs="+", default=[1], help="cases to solve in turn: 1, 2, 3 (the paper's) or 0 (custom, needs --speed)")
+    else:
+        parser.add_argument("--case", type=int, default=1, help="1, 2, 3 (the paper's cases) or 0 (custom, needs --speed)")
+    parser.add_argument("--speed", type=float, default=0.0, help="target ball speed, m/s")
+    for name in ("w1", "w2", "w3", "c_shoulder"):
+        parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=float, default=0.0, help=f"cost weight {OPTIONS[name]}")
+    parser.add_argument("--support", type=float, default=0.0,
+                        help="beyond the paper: the feet carry >= 1 body weight over this last share of the motion (0.2: the last fifth)")
+    parser.add_argument("--mesh", type=int, default=0, help="mesh intervals")
+    parser.add_argument("--max-iterations", type=int, default=0, help="IPOPT iterations per step")
+    parser.add_argument("--max-wall-time", type=float, default=0.0, help="s, both steps")
+
+
+def add_pitcher_arguments(parser: argparse.ArgumentParser, verb: str) -> None:
+    """--height, --mass and --reference; ``verb`` says what the pitcher options do here."""
+    parser.add_argument("--height", type=float, default=None, help=f"{verb} the pitcher's height, m")
+    parser.add_argument("--mass", type=float, default=None, help=f"{verb} the pitcher's body mass (without the ball), kg")
+    parser.add_argument("--reference", default="",
+                        help="tracking reference of step 1, a .mot or .csv file (default: the optimizer's reference_file parameter)")
+
+
+def request_argv(options: argparse.Namespace, case: int) -> list[str]:
+    """The request options of ``options`` for one ``case``, as command-line arguments."""
+    argv = ["--case", str(case)]
+    for name in OPTIONS:
+        argv += [f"--{name.replace('_', '-')}", str(getattr(options, name))]
+    return argv

@@ -1,0 +1,393 @@
+"""The named objective and constraint terms an optimal control problem is declared from.
+
+A term is an expression of the mesh points' quantities (:class:`MeshPoints`: the variables and
+the node outputs, physical units, one column per point) with its bounds or weight. Its fields
+are the arguments of its entry in ``data/cases.yaml``; a field that names an NLP parameter holds
+a :class:`Parameter`, read with :meth:`MeshPoints.value`. ``TERMS`` maps each entry's ``term:``
+name to its class; add a class with ``@term`` to make a new entry available.
+
+Kinds: an :class:`Objective` returns its share of the cost (a scalar); a :class:`Constraint`
+returns rows bounded by ``lower`` and ``upper``; a :class:`Bound` sets variable bounds.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from typing import ClassVar
+
+import casadi as ca
+import numpy as np
+
+TERMS: dict[str, type] = {}
+
+
+def term(cls):
+    """Register ``cls`` under its ``name``."""
+    TERMS[cls.name] = cls
+    return cls
+
+
+@dataclasses.dataclass(frozen=True)
+class Parameter:
+    """A value of the NLP's parameter vector p, by name (a built solver serves every value)."""
+
+    name: str
+
+
+class MeshPoints:
+    """One transcription's quantities at its M mesh points: the variable blocks (q, v, a, u, e,
+    act, lam, gamma; rows x M), the node outputs (pitch_optimizer.core.node_model; ``contact`` is
+    3 x 2M, lead heel and toe of each point side by side), the duration ``tf`` (s), ``h`` = tf/N,
+    and the NLP parameters by name. SI units, world frame (REP 103)."""
+
+    def __init__(self, model, muscles, n_intervals: int, tf, blocks: dict, outputs: dict, parameters: dict):
+        self.model, self.muscles, self.N, self.M = model, muscles, n_intervals, n_intervals + 1
+        self.tf, self.h, self.parameters = tf, tf / n_intervals, parameters
+        self.__dict__.update(blocks)
+        self.__dict__.update(outputs)
+
+    def value(self, value):
+        """A term field's value: the NLP parameter it names, or the number itself."""
+        return self.parameters[value.name] if isinstance(value, Parameter) else value
+
+    def trapz(self, row):
+        """Trapezoidal quadrature over the motion of a 1 x M row (its integral over time)."""
+        return self.h * (ca.sum2(row) - 0.5 * (row[:, 0] + row[:, -1]))
+
+    @functools.cached_property
+    def ball_speed(self):
+        """m/s at release."""
+        return ca.sqrt(ca.sumsqr(self.ball_vel[:, -1]) + 1e-12)
+
+    @functools.cached_property
+    def lead_foot_speed(self):
+        """m/s of the lead foot at release."""
+        return ca.sqrt(ca.sumsqr(self.foot_vel[:, -1]) + 1e-12)
+
+
+@dataclasses.dataclass(frozen=True)
+class Term:
+    name: ClassVar[str]
+    outputs: ClassVar[tuple[str, ...]] = ()     # node outputs the expression reads
+
+
+class Objective(Term):
+    def cost(self, pts: MeshPoints):
+        raise NotImplementedError
+
+
+class Constraint(Term):
+    lower: ClassVar[float] = 0.0
+    upper: ClassVar[float] = 0.0
+
+    def rows(self, pts: MeshPoints):
+        raise NotImplementedError
+
+    def bounds(self, pts: MeshPoints) -> tuple[float, float]:
+        return self.lower, self.upper
+
+
+class Bound(Term):
+    def apply(self, model, lower: dict, upper: dict) -> None:
+        """Narrow the physical bounds ``lower``/``upper`` ({block: [rows, M]}) in place."""
+        raise NotImplementedError
+
+
+# --- objectives ---------------------------------------------------------------------------
+@term
+@dataclasses.dataclass(frozen=True)
+class Effort(Objective):
+    """Integral of sum C_i u_i^2 over actuator controls and muscle excitations [attias, Eq. (1)]:
+    C_i = ``weight``, or ``coordinate_weights[name]`` for the actuator of that coordinate."""
+
+    name: ClassVar[str] = "effort"
+    weight: float
+    coordinate_weights: tuple[tuple[str, float], ...] = ()
+
+    def cost(self, pts):
+        actuators = np.full(pts.model.nq, self.weight)
+        for coordinate, weight in self.coordinate_weights:
+            actuators[pts.model.names.index(coordinate)] = weight
+        muscles = np.full(len(pts.muscles.names), self.weight)
+        return pts.trapz(ca.mtimes(ca.DM(actuators).T, pts.u ** 2) + ca.mtimes(ca.DM(muscles).T, pts.e ** 2))
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class JointAngleTracking(Objective):
+    """Mean over the motion of the squared joint-angle errors to a reference (rad^2, as
+    MocoTrackingGoal); ``time`` (s) and ``q`` ([n, 34]) give the reference, linear between samples."""
+
+    name: ClassVar[str] = "joint_angle_tracking"
+    time: np.ndarray
+    q: np.ndarray
+
+    def cost(self, pts):
+        t = np.linspace(0.0, self.time[-1], pts.M)
+        ref = np.stack([np.interp(t, self.time, self.q[:, j]) for j in range(self.q.shape[1])], axis=1)
+        return pts.trapz(ca.sum1((pts.q - ca.DM(ref.T)) ** 2)) / pts.tf
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class BallSpeedError(Objective):
+    """W1 ((v_ball - v_target) / v_target)^2 at release [attias, Eq. (1)]."""
+
+    name: ClassVar[str] = "ball_speed_error"
+    outputs: ClassVar[tuple[str, ...]] = ("ball_vel",)
+    weight: float | Parameter
+    target: float | Parameter           # m/s
+
+    def cost(self, pts):
+        target = pts.value(self.target)
+        return pts.value(self.weight) * ((pts.ball_speed - target) / target) ** 2
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class LeadFootSpeed(Objective):
+    """W2 (v_foot / v_foot,ref)^2 of the lead foot at release [attias, Eq. (1)]."""
+
+    name: ClassVar[str] = "lead_foot_speed"
+    outputs: ClassVar[tuple[str, ...]] = ("foot_vel",)
+    weight: float | Parameter
+    reference: float                    # m/s
+
+    def cost(self, pts):
+        return pts.value(self.weight) * (pts.lead_foot_speed / self.reference) ** 2
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class ValgusLoad(Objective):
+    """W3 / tf times the integral of (max(M, 0) / M_ref)^2, the elbow's valgus load M made smooth
+    as 0.5 (M + sqrt(M^2 + s^2)) [attias, Eq. (3), Appendix C]; ``smoothing`` s and M_ref in N m."""
+
+    name: ClassVar[str] = "valgus_load"
+    outputs: ClassVar[tuple[str, ...]] = ("valgus",)
+    weight: float | Parameter
+    reference: float | Parameter
+    smoothing: float
+
+    def cost(self, pts):
+        s = self.smoothing
+        positive = 0.5 * (pts.valgus + ca.sqrt(pts.valgus ** 2 + s ** 2))
+        return pts.value(self.weight) / pts.tf * pts.trapz((positive / pts.value(self.reference)) ** 2)
+
+
+# --- constraints --------------------------------------------------------------------------
+@term
+@dataclasses.dataclass(frozen=True)
+class InverseDynamics(Constraint):
+    """Implicit dynamics at every point: rnea - actuator - muscle torques = 0, per peak torque."""
+
+    name: ClassVar[str] = "inverse_dynamics"
+    outputs: ClassVar[tuple[str, ...]] = ("dyn",)
+
+    def rows(self, pts):
+        return pts.dyn
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class RearFootPosition(Constraint):
+    """The rear-foot point on its anchor at every point (rows in 0.1 m)."""
+
+    name: ClassVar[str] = "rear_foot_position"
+    outputs: ClassVar[tuple[str, ...]] = ("rear_pos",)
+
+    def rows(self, pts):
+        return pts.rear_pos * 10.0
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class RearFootVelocity(Constraint):
+    """The rear-foot point at rest at every point (m/s)."""
+
+    name: ClassVar[str] = "rear_foot_velocity"
+    outputs: ClassVar[tuple[str, ...]] = ("rear_vel",)
+
+    def rows(self, pts):
+        return pts.rear_vel
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class RearFootAcceleration(Constraint):
+    """The rear-foot point unaccelerated at every point (rows in 10 m/s^2)."""
+
+    name: ClassVar[str] = "rear_foot_acceleration"
+    outputs: ClassVar[tuple[str, ...]] = ("rear_acc",)
+
+    def rows(self, pts):
+        return pts.rear_acc / 10.0
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class Collocation(Constraint):
+    """Trapezoidal defects of q (with the velocity correction J(q_{k+1})^T gamma_k of Posa,
+    Kuindersma, Tedrake 2016, as Moco), v (rows in 10 m/s) and the activations, per interval."""
+
+    name: ClassVar[str] = "collocation"
+    outputs: ClassVar[tuple[str, ...]] = ("act_rate", "rear_jac_t")
+
+    def rows(self, pts):
+        jac_t = pts.rear_jac_t
+        correction = ca.horzcat(*[jac_t[:, 3 * (k + 1):3 * (k + 2)] @ pts.gamma[:, k] for k in range(pts.N)])
+        parts = []
+        for name, rate, scale in (("q", pts.v, 1.0), ("v", pts.a, 10.0), ("act", pts.act_rate, 1.0)):
+            X = getattr(pts, name)
+            defect = X[:, 1:] - X[:, :-1] - 0.5 * pts.h * (rate[:, 1:] + rate[:, :-1])
+            parts.append(ca.vec((defect - correction if name == "q" else defect) / scale))
+        return ca.vertcat(*parts)
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class BallSpeed(Constraint):
+    """|v_ball| at release within ``tolerance`` (m/s) of ``target`` [attias, Eq. (1)]."""
+
+    name: ClassVar[str] = "ball_speed"
+    outputs: ClassVar[tuple[str, ...]] = ("ball_vel",)
+    target: float | Parameter           # m/s
+    tolerance: float                    # m/s
+
+    def rows(self, pts):
+        return pts.ball_speed - pts.value(self.target)
+
+    def bounds(self, pts):
+        return -self.tolerance, self.tolerance
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class ReleaseDirection(Constraint):
+    """The release velocity within ``cone`` (deg, half-angle) of +X, toward home plate."""
+
+    name: ClassVar[str] = "release_direction"
+    outputs: ClassVar[tuple[str, ...]] = ("ball_vel",)
+    upper: ClassVar[float] = np.inf
+    cone: float                         # deg
+
+    def rows(self, pts):
+        return pts.ball_vel[0, -1] - np.cos(np.radians(self.cone)) * pts.ball_speed
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class LeadFootPlanted(Constraint):
+    """The lead foot's spheres carry at least the model's ground-contact threshold (BW) at
+    release (pitch_model data/pitcher.yaml)."""
+
+    name: ClassVar[str] = "lead_foot_planted_at_release"
+    outputs: ClassVar[tuple[str, ...]] = ("contact",)
+
+    def rows(self, pts):
+        return ca.sum2(pts.contact[:, -2:][2, :])
+
+    def bounds(self, pts):
+        return pts.model.pitcher.contact["ground_contact_threshold_bw"] * pts.model.body_weight, np.inf
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class LeadFootStill(Constraint):
+    """The lead foot's velocity at release within ``tolerance`` (m/s) of 0 [attias, Eq. (1)]."""
+
+    name: ClassVar[str] = "lead_foot_still_at_release"
+    outputs: ClassVar[tuple[str, ...]] = ("foot_vel",)
+    tolerance: float                    # m/s
+
+    def rows(self, pts):
+        return pts.foot_vel[:, -1]
+
+    def bounds(self, pts):
+        return -self.tolerance, self.tolerance
+
+
+def support_points(fraction: float, n_intervals: int) -> int:
+    """How many of the last mesh points lie at normalized time >= 1 - ``fraction`` (0 for 0)."""
+    if fraction <= 0:
+        return 0
+    return n_intervals - math.ceil(n_intervals * (1.0 - fraction) - 1e-9) + 1
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class Support(Constraint):
+    """Beyond the paper: over the last ``fraction`` of the motion the feet together (lead spheres
+    and the rear-foot constraint force) carry at least ``least`` body weights vertically."""
+
+    name: ClassVar[str] = "support"
+    outputs: ClassVar[tuple[str, ...]] = ("contact",)
+    fraction: float
+    least: float                        # BW
+
+    def rows(self, pts):
+        feet = pts.contact[2, 0::2] + pts.contact[2, 1::2] + pts.lam[2, :]   # 1 x M, N
+        return feet[:, pts.M - support_points(self.fraction, pts.N):] / pts.model.body_weight
+
+    def bounds(self, pts):
+        return self.least, np.inf
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class CoordinateBound(Constraint):
+    """A coordinate within [``lower``, ``upper``] (deg for angles, m for translations) at every
+    mesh point: a range of motion narrower than the model's."""
+
+    name: ClassVar[str] = "coordinate_bound"
+    coordinate: str
+    lower: float = -np.inf
+    upper: float = np.inf
+
+    def rows(self, pts):
+        return pts.q[pts.model.names.index(self.coordinate), :]
+
+    def bounds(self, pts):
+        prismatic = pts.model.coordinates[pts.model.names.index(self.coordinate)].prismatic
+        return tuple(b if prismatic else float(np.radians(b)) for b in (self.lower, self.upper))
+
+
+# --- variable bounds ----------------------------------------------------------------------
+@term
+@dataclasses.dataclass(frozen=True)
+class InitialPose(Bound):
+    """The motion starts at rest in the model's initial pose (peak lead-knee height) [attias,
+    Appendix A]."""
+
+    name: ClassVar[str] = "initial_pose"
+
+    def apply(self, model, lower, upper):
+        lower["q"][:, 0] = upper["q"][:, 0] = model.initial_pose
+        lower["v"][:, 0] = upper["v"][:, 0] = 0.0
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class RearFootPushes(Bound):
+    """The ground pushes the rear foot up, never pulls it down (lam_z >= 0)."""
+
+    name: ClassVar[str] = "rear_foot_pushes"
+
+    def apply(self, model, lower, upper):
+        lower["lam"][2] = 0.0
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class CoordinateSpeed(Bound):
+    """|dq/dt| of ``coordinate`` at most ``limit`` (deg/s)."""
+
+    name: ClassVar[str] = "coordinate_speed"
+    coordinate: str
+    limit: float                        # deg/s
+
+    def apply(self, model, lower, upper):
+        row, limit = model.names.index(self.coordinate), np.radians(self.limit)
+        lower["v"][row] = np.maximum(lower["v"][row], -limit)
+        upper["v"][row] = np.minimum(upper["v"][row], limit)
