@@ -71,7 +71,8 @@ def run(label: str, model, muscles, mesh: int, wall: float, tolerance: float, fi
         if step is not None:
             print(f"  {name:<11} {step.status:<34} {step.iterations:5d} iterations, {step.wall_time:7.1f} s, "
                   f"function evaluations {step.function_time:6.1f} s", flush=True)
-    print(f"  set-up (request to step 2's first iteration): {first.at:.1f} s", flush=True)
+    reached = "not reached (stopped before step 2)" if first.at is None else f"{first.at:.1f} s"
+    print(f"  set-up (request to step 2's first iteration): {reached}", flush=True)
     return result, t, first.at
 
 
