@@ -5,7 +5,7 @@ to be."""
 import numpy as np
 
 from pitch_analysis.core.analysis import analyse, in_process_elbow
-from pitch_analysis.core.trajectory import Trajectory
+from pitch_model.core.trajectory import Trajectory
 from pitch_model.core.actuators import Actuators
 from pitch_model.core.pitcher_identity import PitcherIdentity
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pitch_analysis.core.analysis import AnalysisSettings, ElbowSeries, analyse, in_process_elbow
-from pitch_analysis.core.trajectory import Trajectory, TrajectoryError
+from pitch_model.core.trajectory import Trajectory, TrajectoryError
 from pitch_model.core.elbow import articulation_moment_arm, elbow_loads
 from pitch_model.core.muscles import MuscleSet
 from pitch_samples import synthetic_analysis, synthetic_trajectory

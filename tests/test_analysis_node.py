@@ -7,7 +7,7 @@ import pytest
 
 from conftest import AnalysisGraph, analysis_node
 from pitch_analysis.core.analysis import analyse, in_process_elbow
-from pitch_analysis.core.trajectory import Trajectory
+from pitch_model.core.trajectory import Trajectory
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.node.model_node import PitchModelNode

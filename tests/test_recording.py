@@ -24,7 +24,7 @@ from conftest import RosGraph
 from pitch_analysis.core.analysis import analyse, in_process_elbow
 from pitch_analysis.core.recording import (GRF_PREFIX, iter_messages, read_topics, read_trajectory, type_hash,
                                            write_recording)
-from pitch_analysis.core.trajectory import Trajectory
+from pitch_model.core.trajectory import Trajectory
 from pitch_analysis.node.replay import ReplayResult, publisher_qos, replay
 from pitch_interfaces.msg import PitchTrajectory, UclLoad, UclSample
 from pitch_model.core.muscles import MuscleSet

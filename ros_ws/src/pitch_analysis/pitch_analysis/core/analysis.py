@@ -31,7 +31,7 @@ import yaml
 from pitch_model.core.pitcher_data import load_spec, scale_pitcher
 from pitch_model.core.share import package_data_file
 
-from .trajectory import Trajectory, TrajectoryError
+from pitch_model.core.trajectory import Trajectory, TrajectoryError
 
 SHOULDER_ROTATION = "shoulder_rotation_r"
 # The fields of pitch_interfaces/msg/UclLoad that carry PitchAnalysis attributes of the same name.

@@ -60,7 +60,7 @@ from pitch_model.core.files import write_atomically
 from pitch_model.core.trajectory import WORLD, flat_floats, time_fields
 
 from .analysis import PitchAnalysis
-from .trajectory import Trajectory
+from pitch_model.core.trajectory import Trajectory
 from .ucl_load import ucl_load_fields
 
 METADATA_FILE = "metadata.yaml"

@@ -58,7 +58,7 @@ from pitch_model.core.dynamics import forward_kinematics
 from pitch_model.core.files import replacing
 
 from .analysis import PitchAnalysis
-from .trajectory import Trajectory
+from pitch_model.core.trajectory import Trajectory
 
 APPLICATION_ID = "pitch_sim"
 NOT_CONVERGED = "NOT CONVERGED: not a valid pitch"

@@ -32,7 +32,7 @@ from .figures import write_figures
 from .recording import mcap_files, write_recording
 from .report import write_report
 from .rerun_recording import write_rerun
-from .trajectory import Trajectory
+from pitch_model.core.trajectory import Trajectory
 
 SUMMARY = "summary.json"
 CLAIM = ".analysis"

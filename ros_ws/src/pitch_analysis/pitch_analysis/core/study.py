@@ -19,7 +19,7 @@ from pitch_model.core.pitcher_identity import PitcherIdentity
 
 from .analysis import AnalysisSettings, PitchAnalysis, analyse, in_process_elbow
 from .figures import write_figures
-from .trajectory import Trajectory
+from pitch_model.core.trajectory import Trajectory
 
 
 def _label(directory: pathlib.Path) -> str:

@@ -27,7 +27,7 @@ from std_msgs.msg import Header
 
 from pitch_analysis.core.analysis import DESCRIPTOR_FRAMES, AnalysisSettings, ElbowSeries, analyse, in_process_elbow
 from pitch_analysis.core.run_outputs import write_run
-from pitch_analysis.core.trajectory import Trajectory, TrajectoryError
+from pitch_model.core.trajectory import Trajectory, TrajectoryError
 from pitch_analysis.core.ucl_load import ucl_load_fields
 from pitch_interfaces.msg import PitchTrajectory, UclLoad
 from pitch_interfaces.srv import ForwardKinematics, GetModel, InverseDynamics

@@ -50,10 +50,10 @@ from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.motion_files import load_reference
 from pitch_optimizer.core.reference import default_reference
 from pitch_optimizer.core.results import DEFAULT_REFERENCE, case_yaml, save_solution, trajectory_record
+from pitch_optimizer.core.request_options import OPTIONS
 from pitch_optimizer.core.solver import HESSIAN_APPROXIMATIONS
 
-OVERRIDES = ("target_ball_speed", "w1_ball_speed", "w2_foot_speed", "w3_valgus", "c_shoulder_rotation",
-             "support_fraction", "mesh_intervals", "max_iterations", "max_wall_time")
+OVERRIDES = tuple(OPTIONS.values())   # the SolveCase fields a request may override (0: the case's value)
 
 
 @dataclasses.dataclass
