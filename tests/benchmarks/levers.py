@@ -7,7 +7,9 @@ name; 0 turns off an entry with ``when:`` that value.
 
 Prints the solve (status, iterations, wall time), the 13 real-pitch measures with their verdict
 against the published ranges (pitch_analysis data/published_ranges.yaml), and issue 18's other
-targets: the pelvis's drop below its height at peak knee height (m, target <= 0.15), the arm
+targets: the pelvis's drop below its height at peak knee height (m, target <= 0.15), the centre
+of mass's drop by release (m) and the potential energy it gave (J), how far the rear foot slid
+from its anchor by release (m), the arm
 reserves' peak (% of peak torque, target within 25), chatter (the largest share of mesh points
 at which a control's step changes sign by more than 5 % of its range both ways, target 0) and
 the RMS distance of the motion to the reference (deg, joint angles, time normalized).
@@ -21,6 +23,7 @@ import sys
 import tempfile
 
 import numpy as np
+import pinocchio as pin
 
 from pitch_analysis.core.analysis import analyse_in_process
 from pitch_analysis.core.published_ranges import band_count
@@ -55,14 +58,20 @@ def with_values(spec, settings):
 def targets(model, record, reference) -> dict:
     """Issue 18's targets beyond the measures, from the solved record."""
     names = list(model.names)
-    pelvis, _, _ = forward_kinematics(model, model.create_data(), record.q, ["pelvis"])
+    frames, _, _ = forward_kinematics(model, model.create_data(), record.q, ["pelvis", "rear_foot"])
+    pelvis, rear = frames[:, 0, 2], frames[:, 1]
     reserves = [names.index(c) for c in model.pitcher.reserve_coordinates]
     du = np.diff(record.actuator_controls, axis=0)
     flips = (du[1:] * du[:-1] < 0) & (np.abs(du[1:]) > CHATTER_STEP) & (np.abs(du[:-1]) > CHATTER_STEP)
     t_ref = reference.start + (record.time - record.time[0]) / (record.time[-1] - record.time[0]) * reference.duration
     angles = [i for i, n in enumerate(names) if n not in TRANSLATIONS]
     rms = np.sqrt(np.mean((record.q[:, angles] - reference.at(t_ref)[0][:, angles]) ** 2))
-    return {"pelvis_drop_m": float(pelvis[0, 0, 2] - pelvis[:, 0, 2].min()),
+    data = model.pin_model.createData()
+    com = np.array([pin.centerOfMass(model.pin_model, data, qk)[2] for qk in model.to_pin(record.q)])
+    return {"pelvis_drop_m": float(pelvis[0] - pelvis.min()),
+            "com_drop_m": float(com[0] - com[-1]),
+            "fall_energy_j": float(pin.computeTotalMass(model.pin_model) * 9.81 * (com[0] - com[-1])),
+            "rear_foot_slide_m": float(np.linalg.norm(rear[-1, :2] - model.rear_foot_anchor[:2])),
             "arm_reserve_peak_percent": float(100 * np.abs(record.actuator_controls[:, reserves]).max()),
             "chatter_share": float(flips.mean(axis=0).max()),
             "rms_to_reference_deg": float(np.degrees(rms))}

@@ -57,10 +57,23 @@ defaults:
   # torque actuator, 35 ms as PredSim's ActivationCoordinateActuators (KULeuvenNeuromechanics
   # PredSim, add_actuators.m; Falisse et al. 2019, J R Soc Interface 16:20190402).
   actuator_time_constant: 0.035
+  # 1 adds first-order activation dynamics (that time constant) to the torque actuators
+  # (core/terms.py ActuatorDynamics); 0 leaves them out.
+  actuator_dynamics: 0
   # Smoothing s of the torque-velocity capacity's corner at the joint's maximum speed (share of
   # the peak torque; core/terms.py TorqueVelocity). 0 leaves the term out: measured with 0.05 and
   # not kept, no better on the whole table (docs/formulation.md).
   torque_velocity_smoothing: 0.0
+  # Normalized time until which the well-posed formulation pins the rear foot; it then slides on
+  # the ground under the lead-foot spheres' friction law (core/terms.py RearFootSliding). 1: pinned
+  # to release, as the paper [attias, Section 2.1]. Pitchers push off the rubber until about foot
+  # contact and drag the rear foot forward by release: measured from the default reference's foot
+  # contact (0.793) and not kept, no better on the whole table (docs/formulation.md).
+  rear_foot_pinned_until: 1.0
+  # The follow_through formulation's mesh past release, as a share of the time to release: BR to
+  # the end of the follow-through lasts about 350 ms in professionals (Pappas AM, Zawacki RM,
+  # Sullivan TJ, Am J Sports Med 13(4):216-222, 1985), 0.5 of the default reference's 0.7 s.
+  follow_through_share: 0.5
 
 # Each formulation declares its two steps (Section 2.2): step 1 tracks the reference motion,
 # step 2 predicts. Entries name terms of pitch_optimizer/core/terms.py; string values name a
@@ -106,14 +119,14 @@ formulations:
       bounds: *variable_bounds
 
   well_posed:                           # the paper's problem made well posed (docs/formulation.md)
-    tracking:
+    tracking: &well_posed_tracking
       duration: [reference_duration, reference_duration]
       objectives:
         - *effort
         - {term: joint_angle_tracking, time: reference_time, q: reference_q}
       constraints: [*pinned_rear_foot]
       bounds: *variable_bounds
-    predictive:
+    predictive: &well_posed_predictive
       duration: duration_bounds
       parameters: [target_ball_speed, w1_ball_speed, w2_foot_speed, w3_valgus, valgus_reference]
       objectives:
@@ -128,15 +141,34 @@ formulations:
         - {term: valgus_load, weight: w3_valgus, reference: valgus_reference, smoothing: valgus_smoothing,
            when: w3_valgus}
       constraints:
-        - *pinned_rear_foot
-        - rear_foot_friction
+        - inverse_dynamics
+        - {term: rear_foot_position, pinned_until: rear_foot_pinned_until}
+        - {term: rear_foot_velocity, pinned_until: rear_foot_pinned_until}
+        - {term: rear_foot_acceleration, pinned_until: rear_foot_pinned_until}
+        - collocation
+        - {term: rear_foot_friction, pinned_until: rear_foot_pinned_until}
+        - {term: rear_foot_sliding, pinned_until: rear_foot_pinned_until}
         - {term: torque_velocity, smoothing: torque_velocity_smoothing, when: torque_velocity_smoothing}
+        - {term: actuator_dynamics, time_constant: actuator_time_constant, when: actuator_dynamics}
         - {term: ball_speed, target: target_ball_speed, tolerance: ball_speed_tolerance}
         - {term: release_direction, cone: release_cone}
         - lead_foot_planted_at_release
         - {term: lead_foot_still_at_release, tolerance: foot_speed_tolerance}
         - {term: support, fraction: support_fraction, least: support_load_bw, when: support_fraction}
-      bounds: *variable_bounds
+      bounds: [*variable_bounds, {term: rear_foot_slides, pinned_until: rear_foot_pinned_until}]
+
+  # well_posed continued past release through the follow-through, the paper's horizon: its runs
+  # were 1 s long, cut at release [attias, Section 2.2]. Ending at release leaves the fall of the
+  # body and the arm's deceleration unpaid (docs/formulation.md). The mesh continues at the same
+  # step for follow_through_share of the time to release; by its end the pelvis no longer
+  # descends (the pitcher stands balanced). The published motion ends at release, as the paper's.
+  follow_through:
+    tracking: *well_posed_tracking
+    predictive:
+      <<: *well_posed_predictive
+      follow_through: follow_through_share
+      bounds: [*variable_bounds, {term: rear_foot_slides, pinned_until: rear_foot_pinned_until},
+               {term: final_speed, coordinate: pelvis_ty, lower: 0.0}]
 
 cases:
   1: {name: "93 mph", target_ball_speed: 41.6}                       # [attias, Section 2.4]

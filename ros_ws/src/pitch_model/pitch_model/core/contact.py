@@ -28,8 +28,6 @@ def sphere_ground_force(centre, velocity, angular_velocity, radius: float, param
     wx, wy, wz = angular_velocity
     k_param = params["stiffness"]
     c = params["dissipation"]
-    us, ud, uv = params["static_friction"], params["dynamic_friction"], params["viscous_friction"]
-    vt = params["transition_velocity"]
     eps = params["constant_contact_force"]
     bd, bv = params["hertz_smoothing"], params["hunt_crossley_smoothing"]
 
@@ -49,7 +47,15 @@ def sphere_ground_force(centre, velocity, angular_velocity, radius: float, param
         * (0.5 + 0.5 * ops.tanh(bd * indentation))
         * (0.5 + 0.5 * ops.tanh(bv * (indentation_rate + 2.0 / (3.0 * c))))
     )
-    slip = ops.sqrt(pvx * pvx + pvy * pvy + eps)
-    rel = slip / vt
+    fx, fy = ground_friction(normal, pvx, pvy, params, ops)
+    return (fx, fy, normal), (px, py, pz)
+
+
+def ground_friction(normal, vx, vy, params: dict, ops=np):
+    """Friction (fx, fy) on a body point sliding at (vx, vy) on the ground under the ``normal``
+    force (N): the Stribeck-like law of OpenSim's SmoothSphereHalfSpaceForce, opposing the slip."""
+    us, ud, uv = params["static_friction"], params["dynamic_friction"], params["viscous_friction"]
+    slip = ops.sqrt(vx * vx + vy * vy + params["constant_contact_force"])
+    rel = slip / params["transition_velocity"]
     friction = normal * (ops.fmin(rel, 1.0) * (ud + 2.0 * (us - ud) / (1.0 + rel * rel)) + uv * slip)
-    return (-friction * pvx / slip, -friction * pvy / slip, normal), (px, py, pz)
+    return -friction * vx / slip, -friction * vy / slip

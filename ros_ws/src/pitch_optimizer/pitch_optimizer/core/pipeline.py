@@ -39,7 +39,7 @@ class CaseResult:
     spec: CaseSpec
     tracking: SolveResult
     predictive: SolveResult | None     # None if step 1 failed and step 2 was not attempted
-    solution: dict                     # Transcription.unpack of the last step's iterate
+    solution: dict                     # Transcription.unpack of the last step's iterate, to release
     transcription: Transcription
     converged: bool
     status: str
@@ -85,7 +85,7 @@ def _support_by_continuation(supported: Transcription, x0: np.ndarray, failed: S
                              options: SolverOptions, solvers: SolverCache, report, deadline: float) -> SolveResult:
     """Step 2 with the support condition from the optimum without it (both from ``x0``); the
     result counts the iterations and times of all three attempts (``failed``: the direct one)."""
-    free = Transcription(supported.model, supported.muscles, supported.problem.without("support"), supported.N,
+    free = Transcription(supported.model, supported.muscles, supported.problem.without("support"), supported.release,
                          supported.finite_differences)
     attempts = [failed] if failed else []
     attempts.append(solvers.solver(free, options).solve(free, x0, report, "unsupported", deadline))
@@ -156,12 +156,13 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     values["valgus_reference"] = max(float(np.max(first["valgus"])), 1.0) if spec.w3_valgus else 1.0   # M_ref: step 1's peak
     problem = declare("predictive", values, spec.formulation)
     predictive = Transcription(model, muscles, problem, spec.mesh_intervals, finite_differences)
+    x0 = step1.x if predictive.M == len(first["q"]) else predictive.continued(first)
     step2 = None
     supported = problem.has("support")
     if not (supported and support_continuation == "always"):
-        step2 = solvers.solver(predictive, tight).solve(predictive, step1.x, report, "predictive", deadline)
+        step2 = solvers.solver(predictive, tight).solve(predictive, x0, report, "predictive", deadline)
     if supported and (step2 is None or step2.status == "Infeasible_Problem_Detected"):
-        step2 = _support_by_continuation(predictive, step1.x, step2, tight, solvers, report, deadline)
-    return CaseResult(spec, step1, step2, predictive.unpack(step2.x), predictive, step2.converged,
-                      step2.status, time.perf_counter() - start, cached is not None)
+        step2 = _support_by_continuation(predictive, x0, step2, tight, solvers, report, deadline)
+    return CaseResult(spec, step1, step2, predictive.until_release(predictive.unpack(step2.x)), predictive,
+                      step2.converged, step2.status, time.perf_counter() - start, cached is not None)
 

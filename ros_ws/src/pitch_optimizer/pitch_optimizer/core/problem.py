@@ -2,7 +2,8 @@
 
 ``formulations.<name>.<step>`` lists the step's ``objectives``, ``constraints`` and ``bounds``
 (entries ``{term: <name>, <field>: <value>}``, or the bare name; nested lists are flattened),
-its ``duration`` bounds and the ``parameters`` of its NLP. A string value names an NLP parameter
+its ``duration`` bounds (t = 0 to release), an optional ``follow_through`` (the mesh continued
+past release, as a share of that duration) and the ``parameters`` of its NLP. A string value names an NLP parameter
 (if the step lists it) or a case value (cases.py :meth:`CaseSpec.values`, plus what the pipeline
 adds: the reference motion, M_ref), except in a term's ``str`` fields (coordinate names); an entry with ``when: <value name>`` is left out where that
 value is 0. :func:`declare` returns the :class:`Problem` that core.transcription assembles.
@@ -36,6 +37,7 @@ class Problem:
     constraints: tuple[Constraint, ...]
     bounds: tuple[Bound, ...]
     outputs: tuple[str, ...]                    # node outputs the formulation's terms read
+    follow_through: float = 0.0                 # the mesh past release, as a share of tf (0: none)
 
     @property
     def terms(self) -> tuple[Term, ...]:
@@ -51,7 +53,8 @@ class Problem:
 
     def key(self) -> str:
         """Digest of everything the declaration holds except the parameters' values."""
-        sha = hashlib.sha256(repr((self.name, self.duration, [n for n, _ in self.parameters], self.outputs)).encode())
+        sha = hashlib.sha256(repr((self.name, self.duration, [n for n, _ in self.parameters], self.outputs,
+                                   *([self.follow_through] if self.follow_through else []))).encode())
         for t in self.terms:
             sha.update(t.name.encode())
             for field in dataclasses.fields(t):
@@ -126,4 +129,5 @@ def declare(step: str, values: dict, formulation: str = "paper", cases: dict | N
     lower, upper = value(declaration["duration"])
     return Problem(name=f"{formulation}/{step}", duration=(float(lower), float(upper)),
                    parameters=tuple((n, float(value(values[n]))) for n in parameters),
-                   outputs=formulation_outputs(formulations[formulation]), **built)
+                   outputs=formulation_outputs(formulations[formulation]),
+                   follow_through=float(value(declaration.get("follow_through", 0.0))), **built)

@@ -19,6 +19,8 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
+from pitch_model.core.contact import ground_friction
+
 TERMS: dict[str, type] = {}
 
 
@@ -38,12 +40,15 @@ class Parameter:
 class MeshPoints:
     """One transcription's quantities at its M mesh points: the variable blocks (q, v, a, u, e,
     act, lam, gamma; rows x M), the node outputs (pitch_optimizer.core.node_model; ``contact`` is
-    3 x 2M, lead heel and toe of each point side by side), the duration ``tf`` (s), ``h`` = tf/N,
-    and the NLP parameters by name. SI units, world frame (REP 103)."""
+    3 x 2M, lead heel and toe of each point side by side), the duration ``tf`` (s) from t = 0 to
+    release at point ``release`` (the last point, unless a follow-through continues the mesh),
+    ``h`` = tf/release, and the NLP parameters by name. SI units, world frame (REP 103)."""
 
-    def __init__(self, model, muscles, n_intervals: int, tf, blocks: dict, outputs: dict, parameters: dict):
+    def __init__(self, model, muscles, n_intervals: int, tf, blocks: dict, outputs: dict, parameters: dict,
+                 release: int | None = None):
         self.model, self.muscles, self.N, self.M = model, muscles, n_intervals, n_intervals + 1
-        self.tf, self.h, self.parameters = tf, tf / n_intervals, parameters
+        self.release = n_intervals if release is None else release
+        self.tf, self.h, self.parameters = tf, tf / self.release, parameters
         self.__dict__.update(blocks)
         self.__dict__.update(outputs)
 
@@ -58,12 +63,12 @@ class MeshPoints:
     @functools.cached_property
     def ball_speed(self):
         """m/s at release."""
-        return ca.sqrt(ca.sumsqr(self.ball_vel[:, -1]) + 1e-12)
+        return ca.sqrt(ca.sumsqr(self.ball_vel[:, self.release]) + 1e-12)
 
     @functools.cached_property
     def lead_foot_speed(self):
         """m/s of the lead foot at release."""
-        return ca.sqrt(ca.sumsqr(self.foot_vel[:, -1]) + 1e-12)
+        return ca.sqrt(ca.sumsqr(self.foot_vel[:, self.release]) + 1e-12)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -215,40 +220,59 @@ class InverseDynamics(Constraint):
         return pts.dyn
 
 
+def pinned_points(until: float, n_intervals: int) -> int:
+    """How many of the first mesh points lie at normalized time <= ``until``: those where the
+    rear foot is pinned (the paper's point constraint, to release for ``until`` >= 1); after
+    them it slides on the ground (:class:`RearFootSliding`)."""
+    return min(n_intervals + 1, math.floor(until * n_intervals + 1e-9) + 1)
+
+
+def pinned_rows(rows, pinned: int):
+    """A rear-foot point quantity (3 x M): all rows at the ``pinned`` first points, the vertical
+    row only at the others."""
+    return ca.vertcat(ca.vec(rows[:, :pinned]), ca.vec(rows[2, pinned:]))
+
+
 @term
 @dataclasses.dataclass(frozen=True)
 class RearFootPosition(Constraint):
-    """The rear-foot point on its anchor at every point (rows in 0.1 m)."""
+    """The rear-foot point on its anchor while pinned, at its height after (rows in 0.1 m)."""
 
     name: ClassVar[str] = "rear_foot_position"
     outputs: ClassVar[tuple[str, ...]] = ("rear_pos",)
 
+    pinned_until: float = 1.0
+
     def rows(self, pts):
-        return pts.rear_pos * 10.0
+        return pinned_rows(pts.rear_pos * 10.0, pinned_points(self.pinned_until, pts.N))
 
 
 @term
 @dataclasses.dataclass(frozen=True)
 class RearFootVelocity(Constraint):
-    """The rear-foot point at rest at every point (m/s)."""
+    """The rear-foot point at rest while pinned, without vertical speed after (m/s)."""
 
     name: ClassVar[str] = "rear_foot_velocity"
     outputs: ClassVar[tuple[str, ...]] = ("rear_vel",)
 
+    pinned_until: float = 1.0
+
     def rows(self, pts):
-        return pts.rear_vel
+        return pinned_rows(pts.rear_vel, pinned_points(self.pinned_until, pts.N))
 
 
 @term
 @dataclasses.dataclass(frozen=True)
 class RearFootAcceleration(Constraint):
-    """The rear-foot point unaccelerated at every point (rows in 10 m/s^2)."""
+    """The rear-foot point unaccelerated while pinned, vertically after (rows in 10 m/s^2)."""
 
     name: ClassVar[str] = "rear_foot_acceleration"
     outputs: ClassVar[tuple[str, ...]] = ("rear_acc",)
 
+    pinned_until: float = 1.0
+
     def rows(self, pts):
-        return pts.rear_acc / 10.0
+        return pinned_rows(pts.rear_acc / 10.0, pinned_points(self.pinned_until, pts.N))
 
 
 @term
@@ -299,7 +323,7 @@ class ReleaseDirection(Constraint):
     cone: float                         # deg
 
     def rows(self, pts):
-        return pts.ball_vel[0, -1] - np.cos(np.radians(self.cone)) * pts.ball_speed
+        return pts.ball_vel[0, pts.release] - np.cos(np.radians(self.cone)) * pts.ball_speed
 
 
 @term
@@ -312,7 +336,7 @@ class LeadFootPlanted(Constraint):
     outputs: ClassVar[tuple[str, ...]] = ("contact",)
 
     def rows(self, pts):
-        return ca.sum2(pts.contact[:, -2:][2, :])
+        return ca.sum2(pts.contact[2, 2 * pts.release:2 * pts.release + 2])
 
     def bounds(self, pts):
         return pts.model.pitcher.contact["ground_contact_threshold_bw"] * pts.model.body_weight, np.inf
@@ -328,7 +352,7 @@ class LeadFootStill(Constraint):
     tolerance: float                    # m/s
 
     def rows(self, pts):
-        return pts.foot_vel[:, -1]
+        return pts.foot_vel[:, pts.release]
 
     def bounds(self, pts):
         return -self.tolerance, self.tolerance
@@ -337,17 +361,54 @@ class LeadFootStill(Constraint):
 @term
 @dataclasses.dataclass(frozen=True)
 class RearFootFriction(Constraint):
-    """The rear foot's ground reaction within its friction cone at every point:
-    (mu lam_z)^2 - lam_x^2 - lam_y^2 >= 0, rows in BW^2; mu is the model's static friction
-    coefficient (pitch_model data/pitcher.yaml, contact)."""
+    """The pinned rear foot's ground reaction within its friction cone at every point where it is
+    pinned (:func:`pinned_points`): (mu lam_z)^2 - lam_x^2 - lam_y^2 >= 0, rows in BW^2; mu is the
+    model's static friction coefficient (pitch_model data/pitcher.yaml, contact)."""
 
     name: ClassVar[str] = "rear_foot_friction"
     upper: ClassVar[float] = np.inf
+    pinned_until: float = 1.0
 
     def rows(self, pts):
         mu = pts.model.pitcher.contact["static_friction"]
-        lam = pts.lam / pts.model.body_weight
+        lam = pts.lam[:, :pinned_points(self.pinned_until, pts.N)] / pts.model.body_weight
         return (mu * lam[2, :]) ** 2 - lam[0, :] ** 2 - lam[1, :] ** 2
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class RearFootSliding(Constraint):
+    """Beyond the paper: after the points where it is pinned, the rear foot slides on the ground
+    (its height held by the rear-foot rows) and the ground's horizontal force on it is friction,
+    the lead-foot spheres' law (pitch_model core.contact.ground_friction) under the normal force
+    lam_z: lam_xy - friction(lam_z, v_xy) = 0, rows in BW."""
+
+    name: ClassVar[str] = "rear_foot_sliding"
+    outputs: ClassVar[tuple[str, ...]] = ("rear_vel",)
+    pinned_until: float
+
+    def rows(self, pts):
+        after = slice(pinned_points(self.pinned_until, pts.N), pts.M)
+        lam, vel = pts.lam[:, after], pts.rear_vel[:, after]
+        fx, fy = ground_friction(lam[2, :], vel[0, :], vel[1, :], pts.model.pitcher.contact, ops=ca)
+        return ca.vec(ca.vertcat(lam[0, :] - fx, lam[1, :] - fy)) / pts.model.body_weight
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class ActuatorDynamics(Constraint):
+    """Beyond the paper: each torque actuator's control u (its activation) follows first-order
+    dynamics tau du/dt = x - u from an excitation x in [-1, 1], the excitation eliminated: per
+    interval, x = (u_k + u_k+1)/2 + tau (u_k+1 - u_k)/h within [-1, 1] (``time_constant`` tau, s)."""
+
+    name: ClassVar[str] = "actuator_dynamics"
+    lower: ClassVar[float] = -1.0
+    upper: ClassVar[float] = 1.0
+    time_constant: float                # s
+
+    def rows(self, pts):
+        u = pts.u
+        return ca.vec(0.5 * (u[:, 1:] + u[:, :-1]) + self.time_constant * (u[:, 1:] - u[:, :-1]) / pts.h)
 
 
 @term
@@ -448,6 +509,20 @@ class RearFootPushes(Bound):
 
 @term
 @dataclasses.dataclass(frozen=True)
+class RearFootSlides(Bound):
+    """No velocity correction along the ground where the rear foot slides (:class:`RearFootSliding`):
+    gamma_x = gamma_y = 0 for the intervals that end at an unpinned point."""
+
+    name: ClassVar[str] = "rear_foot_slides"
+    pinned_until: float
+
+    def apply(self, model, lower, upper):
+        after = pinned_points(self.pinned_until, lower["gamma"].shape[1] - 1) - 1
+        lower["gamma"][:2, after:] = upper["gamma"][:2, after:] = 0.0
+
+
+@term
+@dataclasses.dataclass(frozen=True)
 class CoordinateSpeed(Bound):
     """|dq/dt| of ``coordinate`` at most ``limit`` (deg/s)."""
 
@@ -459,3 +534,22 @@ class CoordinateSpeed(Bound):
         row, limit = model.names.index(self.coordinate), np.radians(self.limit)
         lower["v"][row] = np.maximum(lower["v"][row], -limit)
         upper["v"][row] = np.minimum(upper["v"][row], limit)
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class FinalSpeed(Bound):
+    """dq/dt of ``coordinate`` within [``lower``, ``upper``] at the last mesh point (m/s for
+    translations, deg/s for angles): e.g. the pelvis no longer descending at the end of a
+    follow-through."""
+
+    name: ClassVar[str] = "final_speed"
+    coordinate: str
+    lower: float = -np.inf
+    upper: float = np.inf
+
+    def apply(self, model, lower, upper):
+        row = model.names.index(self.coordinate)
+        scale = 1.0 if model.coordinates[row].prismatic else np.radians(1.0)
+        lower["v"][row, -1] = max(lower["v"][row, -1], self.lower * scale)
+        upper["v"][row, -1] = min(upper["v"][row, -1], self.upper * scale)

@@ -6,7 +6,9 @@ the whole NLP (and its derivatives, core.derivatives); Hermite-Simpson would dou
 evaluations per interval for a smoothness the piecewise-linear controls of the paper (Section
 2.2) do not have.
 
-Mesh over normalized time [0, 1] with the duration tf a variable (free final time). Variables
+Mesh over normalized time [0, 1] with the duration tf a variable (free final time), from peak
+knee height to release; a problem with a follow-through continues the mesh, at the same step,
+past release (``release`` is then an inner point). Variables
 per mesh point: q, v, a (accelerations: implicit dynamics), u (actuator controls), e
 (excitations), act (activations), lam (rear-foot constraint force), gamma (the velocity
 correction of the collocation term); all scaled to order one. The objectives, constraints and
@@ -45,8 +47,9 @@ class Transcription:
     def __init__(self, model: PitcherModel, muscles: MuscleSet, problem: Problem, n_intervals: int,
                  finite_differences: bool = False):
         self.model, self.muscles, self.problem = model, muscles, problem
-        self.N = n_intervals
-        M = n_intervals + 1
+        self.release = n_intervals                 # release at this point: the mesh's last, or
+        self.N = n_intervals + round(problem.follow_through * n_intervals)   # before a follow-through
+        M = self.N + 1
         self.M = M
         self.finite_differences = finite_differences
         self.node = node_function(model, muscles, finite_differences)
@@ -71,8 +74,8 @@ class Transcription:
         names = [n for n in self.node.name_out() if n in problem.outputs]
         self.node_outputs = stacked_outputs(self.node, names, black_box=finite_differences)
         Y = ca.MX.sym("Y", self.node_outputs.size1_out(0), M)
-        pts = MeshPoints(model, muscles, n_intervals, tf, mats, dict(zip(names, unstack(self.node, names, Y))),
-                         dict(zip([n for n, _ in problem.parameters], ca.vertsplit(self.p))))
+        pts = MeshPoints(model, muscles, self.N, tf, mats, dict(zip(names, unstack(self.node, names, Y))),
+                         dict(zip([n for n, _ in problem.parameters], ca.vertsplit(self.p))), self.release)
         g, lbg, ubg = [], [], []
         for term in problem.constraints:
             g.append(ca.vec(term.rows(pts)))
@@ -130,6 +133,17 @@ class Transcription:
                   "lam": lam.T, "gamma": np.zeros((3, M))}
         return self.pack(tf, values)
 
+    def continued(self, solution: dict) -> np.ndarray:
+        """A guess from an :meth:`unpack` result that ends at release (step 1's): its points to
+        release, then, through a follow-through, its release pose held still (v = a = 0) with its
+        release controls, activations and rear-foot force, and no velocity correction."""
+        extra = self.M - len(solution["q"])
+        values = {}
+        for name, _, _ in BLOCKS:
+            held = np.zeros_like(solution[name][-1]) if name in ("v", "a", "gamma") else solution[name][-1]
+            values[name] = np.vstack([solution[name], np.tile(held, (extra, 1))]).T
+        return self.pack(solution["tf"], values)
+
     def pack(self, tf: float, values: dict) -> np.ndarray:
         """NLP vector from the duration and physical ``values`` ({block: [rows, M]})."""
         x = np.empty(self.x.shape[0])
@@ -147,5 +161,12 @@ class Transcription:
         for name, value in zip(names, out):
             arr = np.array(value)
             result[name] = arr.item() if name in ("tf", "objective") else arr.T
-        result["time"] = np.linspace(0.0, result["tf"], self.M)
+        result["time"] = np.linspace(0.0, result["tf"] * self.N / self.release, self.M)
         return result
+
+    def until_release(self, solution: dict) -> dict:
+        """An :meth:`unpack` result cut at release (its per-point arrays to the release point):
+        the pitch, from peak knee height to release, without the follow-through."""
+        return {name: value[:len(value) // self.M * (self.release + 1)] if np.ndim(value) else value
+                for name, value in solution.items()}
+
