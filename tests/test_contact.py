@@ -1,12 +1,11 @@
-"""The lead-foot contact law against OpenSim 4.6's own SmoothSphereHalfSpaceForce, and its
-CasADi form against its numpy form."""
+"""The lead-foot contact law against OpenSim 4.6's own SmoothSphereHalfSpaceForce, its CasADi
+form against its numpy form, and the same law on the mound's slope."""
 import casadi
 import numpy as np
 import pytest
 
 from oracles import ask_opensim
-from pitch_model.core.contact import PARAMETERS, sphere_ground_force
-
+from pitch_model.core.contact import PARAMETERS, sphere_ground_force, sphere_mound_force
 
 
 def opensim_forces(params, radius, states):
@@ -43,3 +42,25 @@ def test_casadi_form_equals_numpy_form(pitcher):
     # Smooth enough for Newton steps: the Jacobian exists everywhere and is finite.
     jac = casadi.Function("contact_jacobian", [c, v, w], [casadi.jacobian(casadi.vertcat(*force), casadi.vertcat(c, v))])
     assert np.all(np.isfinite(np.array(jac([0, 0, 0.031], [0.1, 0, -0.2], [0, 0, 0]))))
+
+
+def test_the_mound_is_the_flat_law_turned_onto_its_slope(pitcher):
+    """A sphere pressed into the slope as deep as into flat ground, sliding along it, gets the flat
+    ground's force turned by the slope's angle; one at flat-ground height over the slope is free."""
+    params = pitcher.pitcher.contact
+    theta = np.radians(params["mound_slope"])
+    assert params["mound_slope"] == pytest.approx(np.degrees(np.arctan(1 / 12)), abs=0.01)   # 1 in per ft
+    radius, depth, start = 0.03, 0.004, 0.4
+    flat, flat_point = sphere_ground_force([0.0, 0.0, radius - depth], [0.3, 0.1, 0.0], [0.0, 0.0, 0.0], radius, params)
+    down = np.array([np.cos(theta), 0.0, -np.sin(theta)])          # along the slope, toward +X
+    normal = np.array([np.sin(theta), 0.0, np.cos(theta)])
+    origin = np.array([start, 0.0, 0.0])                            # where the slope starts
+    on_slope = origin + 1.0 * down + (radius - depth) * normal      # 1 m down the slope
+    velocity = 0.3 * down + np.array([0.0, 0.1, 0.0])
+    force, point = sphere_mound_force(on_slope, velocity, [0.0, 0.0, 0.0], radius, params, start)
+    expected = flat[0] * down + np.array([0.0, flat[1], 0.0]) + flat[2] * normal
+    assert np.array(force) == pytest.approx(expected, rel=1e-12)
+    assert np.array(point) == pytest.approx(origin + 1.0 * down + flat_point[2] * normal, abs=1e-12)
+    above = sphere_mound_force([start + 1.0, 0.0, radius - depth], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], radius, params,
+                               start)[0]
+    assert abs(above[2]) < 1e-3 * flat[2]                           # 8 cm above the slope there

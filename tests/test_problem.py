@@ -89,3 +89,13 @@ def test_a_bad_declaration_says_what_is_wrong(pitcher):
         declare("predictive", values(pitcher), cases=cases)
     with pytest.raises(RequestError, match="formulation must be one of"):
         resolve(1, {"formulation": "no_such_formulation"}, LIMITS)
+
+
+def test_the_ground_is_flat_unless_a_step_stands_on_the_mound(pitcher):
+    flat = declare("predictive", values(pitcher, formulation="well_posed"), "well_posed")
+    mound = declare("predictive", {**values(pitcher, formulation="well_posed"), "lead_ground": "mound"}, "well_posed")
+    assert declare("predictive", values(pitcher)).ground == flat.ground == "flat" and mound.ground == "mound"
+    assert declare("tracking", {**values(pitcher), "lead_ground": "mound"}, "well_posed").ground == "flat"
+    assert mound.key() != flat.key()
+    with pytest.raises(DeclarationError, match="ground must be 'flat' or 'mound', not 'ice'"):
+        declare("predictive", {**values(pitcher, formulation="well_posed"), "lead_ground": "ice"}, "well_posed")

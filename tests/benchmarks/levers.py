@@ -1,7 +1,7 @@
 """Benchmark: one case solved with a formulation and changed values, judged by the whole table.
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/levers.py [--case 1] [--mesh 20]
-[--formulation well_posed] [--set c_shoulder_rotation=0.001 torque_velocity_smoothing=0 ...]
+[--formulation well_posed] [--set c_shoulder_rotation=0.001 lead_ground=mound ...]
 [--output DIR]`. ``--set`` changes a case value (a CaseSpec field or a cases.yaml default) by
 name; 0 turns off an entry with ``when:`` that value.
 
@@ -49,7 +49,7 @@ def with_values(spec, settings):
         if name in fields:
             spec = dataclasses.replace(spec, **{name: float(value)})
         elif name in constants:
-            constants[name] = float(value)
+            constants[name] = value if isinstance(constants[name], str) else float(value)
         else:
             raise SystemExit(f"--set {setting}: no case value named {name!r}")
     return dataclasses.replace(spec, constants=constants)

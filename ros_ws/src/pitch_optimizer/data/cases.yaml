@@ -16,7 +16,7 @@ defaults:
   ball_speed_tolerance: 1.0e-4   # m/s, |v_ball - v_target| at release [attias, Eq. (1)]
   foot_speed_tolerance: 1.0e-4   # m/s, |v_foot| at release [attias, Eq. (1)]
   duration_bounds: [0.4, 1.0]    # s, peak lead-knee height to release [attias, Section 2]
-  elbow_speed_limit: 3000.0      # deg/s, bound on elbow angular speed [issue 4]
+  elbow_speed_limit: 3000.0      # deg/s, bound on elbow angular speed [attias, Section 3.4]
   # The ball leaves toward home plate: its release velocity within this cone about +X. Eq. (1)
   # constrains the speed only (docs/formulation.md, deviations); the paper locates release by
   # the hand's velocity toward home plate (+X) [attias, Section 2.2]. The half-angle is our
@@ -74,6 +74,10 @@ defaults:
   # the end of the follow-through lasts about 350 ms in professionals (Pappas AM, Zawacki RM,
   # Sullivan TJ, Am J Sports Med 13(4):216-222, 1985), 0.5 of the default reference's 0.7 s.
   follow_through_share: 0.5
+  # What the lead foot lands on in the well-posed formulations' step 2: flat (the paper's ground
+  # [attias, Section 2.1]) or mound (the regulation slope, pitch_model data/pitcher.yaml):
+  # measured and not kept (docs/formulation.md). Step 1 tracks the flat-ground reference.
+  lead_ground: flat
 
 # Each formulation declares its two steps (Section 2.2): step 1 tracks the reference motion,
 # step 2 predicts. Entries name terms of pitch_optimizer/core/terms.py; string values name a
@@ -128,6 +132,7 @@ formulations:
       bounds: *variable_bounds
     predictive: &well_posed_predictive
       duration: duration_bounds
+      ground: lead_ground
       parameters: [target_ball_speed, w1_ball_speed, w2_foot_speed, w3_valgus, valgus_reference]
       objectives:
         - {term: effort, weight: c_other, coordinate_weights: &reserve_weights {

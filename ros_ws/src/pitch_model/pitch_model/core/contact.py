@@ -51,6 +51,28 @@ def sphere_ground_force(centre, velocity, angular_velocity, radius: float, param
     return (fx, fy, normal), (px, py, pz)
 
 
+def sphere_mound_force(centre, velocity, angular_velocity, radius: float, params: dict, slope_start: float, ops=np):
+    """:func:`sphere_ground_force` on the slope of a pitching mound instead of the plane z = 0:
+    the half-space below z = -(x - x_s) tan(theta), which falls toward home plate (+X) from
+    x_s = ``slope_start`` (m, world) at theta = ``params["mound_slope"]`` (deg). The sphere's
+    state is expressed in the slope's frame (X' down the slope, Y, Z' its normal), the force and
+    its point computed there and turned back to the world frame."""
+    theta = np.radians(params["mound_slope"])
+    c, s, x_s = float(np.cos(theta)), float(np.sin(theta)), slope_start
+
+    def to_slope(x, y, z):
+        return c * x - s * z, y, s * x + c * z
+
+    def to_world(x, y, z):
+        return c * x + s * z, y, -s * x + c * z
+
+    cx, cy, cz = centre
+    force, point = sphere_ground_force(to_slope(cx - x_s, cy, cz), to_slope(*velocity), to_slope(*angular_velocity),
+                                       radius, params, ops)
+    px, py, pz = to_world(*point)
+    return to_world(*force), (px + x_s, py, pz)
+
+
 def ground_friction(normal, vx, vy, params: dict, ops=np):
     """Friction (fx, fy) on a body point sliding at (vx, vy) on the ground under the ``normal``
     force (N): the Stribeck-like law of OpenSim's SmoothSphereHalfSpaceForce, opposing the slip."""

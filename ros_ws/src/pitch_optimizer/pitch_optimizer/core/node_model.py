@@ -23,7 +23,7 @@ import casadi as ca
 
 from pitch_model.core import muscle_model as mm
 from pitch_model.core.actuators import Actuators
-from pitch_model.core.contact import sphere_ground_force
+from pitch_model.core.contact import sphere_ground_force, sphere_mound_force
 from pitch_model.core.elbow import elbow_loads_function
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
@@ -32,11 +32,13 @@ from pitch_model.core.symbolic_dynamics import frame_motion_expressions, rnea_ex
 LEAD_SPHERES = (("lead_heel", "lead_heel_radius"), ("lead_toe", "lead_toe_radius"))
 
 
-def node_function(model: PitcherModel, muscles: MuscleSet, finite_differences: bool = False) -> ca.Function:
+def node_function(model: PitcherModel, muscles: MuscleSet, finite_differences: bool = False,
+                  mound: bool = False) -> ca.Function:
     """``(q, v, a, u, e, act, lam) -> (dyn, act_rate, rear_pos, rear_vel, ball_vel, foot_vel,
     valgus, contact, tendon, rear_jac_t, rear_acc)`` at one mesh point (see the module
     docstring; rear_jac_t is the transposed Jacobian of the rear-foot point, 34 x 3, and rear_acc
-    its acceleration)."""
+    its acceleration). ``mound``: the lead foot lands on the mound's slope (pitch_model
+    core.contact.sphere_mound_force), not on flat ground."""
     nq, nm = model.nq, len(muscles.names)
     q, v, acc = ca.SX.sym("q", nq), ca.SX.sym("v", nq), ca.SX.sym("a", nq)
     u, e, act = ca.SX.sym("u", nq), ca.SX.sym("e", nm), ca.SX.sym("act", nm)
@@ -45,10 +47,12 @@ def node_function(model: PitcherModel, muscles: MuscleSet, finite_differences: b
     motion = dict(zip(frames, frame_motion_expressions(model, q, v, frames)))
     contact = model.pitcher.contact
     lead_forces, point_forces = [], []
+    slope_start = float(model.rear_foot_anchor[0]) + contact["mound_slope_ahead"]
     for name, radius_key in LEAD_SPHERES:
         p, pv, w = motion[name]
-        force, point = sphere_ground_force([p[i] for i in range(3)], [pv[i] for i in range(3)], [w[i] for i in range(3)],
-                                           contact[radius_key], contact, ops=ca)
+        state = ([p[i] for i in range(3)], [pv[i] for i in range(3)], [w[i] for i in range(3)], contact[radius_key], contact)
+        force, point = (sphere_mound_force(*state, slope_start, ops=ca) if mound else
+                        sphere_ground_force(*state, ops=ca))
         lead_forces.append(ca.vertcat(*force))
         point_forces.append((name, lead_forces[-1], ca.vertcat(*point)))  # at the contact point
     point_forces.append(("rear_foot", lam))

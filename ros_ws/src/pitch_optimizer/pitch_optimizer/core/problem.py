@@ -3,7 +3,8 @@
 ``formulations.<name>.<step>`` lists the step's ``objectives``, ``constraints`` and ``bounds``
 (entries ``{term: <name>, <field>: <value>}``, or the bare name; nested lists are flattened),
 its ``duration`` bounds (t = 0 to release), an optional ``follow_through`` (the mesh continued
-past release, as a share of that duration) and the ``parameters`` of its NLP. A string value names an NLP parameter
+past release, as a share of that duration), the ``ground`` the lead foot lands on (``flat``, the
+default, or ``mound``, or a value's name) and the ``parameters`` of its NLP. A string value names an NLP parameter
 (if the step lists it) or a case value (cases.py :meth:`CaseSpec.values`, plus what the pipeline
 adds: the reference motion, M_ref), except in a term's ``str`` fields (coordinate names); an entry with ``when: <value name>`` is left out where that
 value is 0. :func:`declare` returns the :class:`Problem` that core.transcription assembles.
@@ -38,6 +39,7 @@ class Problem:
     bounds: tuple[Bound, ...]
     outputs: tuple[str, ...]                    # node outputs the formulation's terms read
     follow_through: float = 0.0                 # the mesh past release, as a share of tf (0: none)
+    ground: str = "flat"                        # what the lead foot lands on: "flat" or "mound"
 
     @property
     def terms(self) -> tuple[Term, ...]:
@@ -54,7 +56,8 @@ class Problem:
     def key(self) -> str:
         """Digest of everything the declaration holds except the parameters' values."""
         sha = hashlib.sha256(repr((self.name, self.duration, [n for n, _ in self.parameters], self.outputs,
-                                   *([self.follow_through] if self.follow_through else []))).encode())
+                                   *([self.follow_through] if self.follow_through else []),
+                                   *([self.ground] if self.ground != "flat" else []))).encode())
         for t in self.terms:
             sha.update(t.name.encode())
             for field in dataclasses.fields(t):
@@ -130,4 +133,13 @@ def declare(step: str, values: dict, formulation: str = "paper", cases: dict | N
     return Problem(name=f"{formulation}/{step}", duration=(float(lower), float(upper)),
                    parameters=tuple((n, float(value(values[n]))) for n in parameters),
                    outputs=formulation_outputs(formulations[formulation]),
-                   follow_through=float(value(declaration.get("follow_through", 0.0))), **built)
+                   follow_through=float(value(declaration.get("follow_through", 0.0))),
+                   ground=_ground(declaration.get("ground", "flat"), values, where), **built)
+
+
+def _ground(ground: str, values: dict, where: str) -> str:
+    """A step's ``ground``: ``flat``, ``mound``, or the name of a value that holds one of them."""
+    ground = values.get(ground, ground)
+    if ground not in ("flat", "mound"):
+        raise DeclarationError(f"{where}: ground must be 'flat' or 'mound', not {ground!r}")
+    return ground

@@ -52,7 +52,7 @@ class Transcription:
         M = self.N + 1
         self.M = M
         self.finite_differences = finite_differences
-        self.node = node_function(model, muscles, finite_differences)
+        self.node = node_function(model, muscles, finite_differences, problem.ground == "mound")
         # Decision vector: tf, then each block as a (rows x M) matrix, column-major.
         self.x = ca.MX.sym("x", 1 + sum(rows for _, rows, _ in BLOCKS) * M)
         offset = 1
