@@ -7,6 +7,7 @@ import pytest
 
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.cases import resolve
+from pitch_optimizer.core.pipeline import solve_case
 from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.terms import BallSpeed, LeadFootPlanted, MeshPoints
 from pitch_optimizer.core.transcription import Transcription
@@ -67,3 +68,17 @@ def test_the_pelvis_no_longer_descends_at_the_end(steps, pitcher):
     start = predictive.slices["v"][0]
     lower = predictive.lbx[start:start + 34 * predictive.M].reshape(predictive.M, 34)
     assert lower[-1, row] == 0.0 and np.isinf(lower[-2, row])
+
+
+def test_a_follow_through_solve_publishes_the_pitch_to_release(pitcher):
+    """Both steps on a 5-interval mesh (2 more past release): step 2 starts from step 1 continued,
+    meets the release conditions at the inner point, and its solution ends there."""
+    muscles = MuscleSet.build(pitcher)
+    spec = resolve(1, {"formulation": "follow_through"}, {**LIMITS, "max_iterations": 1500, "max_wall_time": 600.0})
+    result = solve_case(pitcher, muscles, spec, tolerance=1e-4)
+    assert result.converged, result.status
+    assert result.transcription.M == 8 and result.transcription.release == 5
+    solution = result.solution
+    assert solution["q"].shape == (6, 34) and solution["time"][-1] == pytest.approx(solution["tf"])
+    speed = np.linalg.norm(solution["ball_vel"][-1])
+    assert speed == pytest.approx(spec.target_ball_speed, abs=2e-3)
