@@ -2,8 +2,10 @@
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/levers.py [--case 1] [--mesh 20]
 [--formulation well_posed] [--set c_shoulder_rotation=0.001 lead_ground=mound ...]
-[--output DIR]`. ``--set`` changes a case value (a CaseSpec field or a cases.yaml default) by
-name; 0 turns off an entry with ``when:`` that value.
+[--primary-peak-scale 0.5] [--output DIR]`. ``--set`` changes a case value (a CaseSpec field or a
+cases.yaml default) by name; 0 turns off an entry with ``when:`` that value.
+``--primary-peak-scale`` multiplies the 27 primary actuators' peak torques: Appendix A's are
+twice the mean peak torques of the paper's inverse dynamics (Section 2.1), so 0.5 gives those.
 
 Prints the solve (status, iterations, wall time), the 13 real-pitch measures with their verdict
 against the published ranges (pitch_analysis data/published_ranges.yaml), and issue 18's other
@@ -83,10 +85,14 @@ def main(argv=None):
     parser.add_argument("--mesh", type=int, default=20)
     parser.add_argument("--formulation", default="well_posed")
     parser.add_argument("--set", nargs="*", default=[], dest="settings", metavar="NAME=VALUE")
+    parser.add_argument("--primary-peak-scale", type=float, default=1.0,
+                        help="the primary actuators' peak torques times this (0.5: the paper's inverse-dynamics means)")
     parser.add_argument("--max-wall-time", type=float, default=3600.0)
     parser.add_argument("--output", default=None)
     args = parser.parse_args(argv)
     model = PitcherModel.build()
+    primary = [model.names.index(c) for c in model.names if c not in model.pitcher.reserve_coordinates]
+    model.peak_torques[primary] *= args.primary_peak_scale
     muscles = MuscleSet.build(model)
     limits = {"mesh_intervals": args.mesh, "max_iterations": 3000, "max_wall_time": args.max_wall_time}
     spec = with_values(resolve(args.case, {"formulation": args.formulation}, limits), args.settings)
