@@ -11,10 +11,10 @@ Prints the solve (status, iterations, wall time), the 13 real-pitch measures wit
 against the published ranges (pitch_analysis data/published_ranges.yaml), and issue 18's other
 targets: the pelvis's drop below its height at peak knee height (m, target <= 0.15), the centre
 of mass's drop by release (m) and the potential energy it gave (J), how far the rear foot slid
-from its anchor by release (m), the arm
-reserves' peak (% of peak torque, target within 25), chatter (the largest share of mesh points
-at which a control's step changes sign by more than 5 % of its range both ways, target 0) and
-the RMS distance of the motion to the reference (deg, joint angles, time normalized).
+from its anchor by release (m), the arm reserves' peak (% of peak torque, target within 25),
+chatter (the largest share of mesh points at which a control's step changes sign by more than
+5 % of its range both ways, target 0) and the RMS distance of the motion to the reference (deg,
+joint angles, time normalized).
 """
 from __future__ import annotations
 
@@ -72,7 +72,8 @@ def targets(model, record, reference) -> dict:
     com = np.array([pin.centerOfMass(model.pin_model, data, qk)[2] for qk in model.to_pin(record.q)])
     return {"pelvis_drop_m": float(pelvis[0] - pelvis.min()),
             "com_drop_m": float(com[0] - com[-1]),
-            "fall_energy_j": float(pin.computeTotalMass(model.pin_model) * 9.81 * (com[0] - com[-1])),
+            "fall_energy_j": float(-pin.computeTotalMass(model.pin_model) * model.pin_model.gravity.linear[2]
+                                   * (com[0] - com[-1])),
             "rear_foot_slide_m": float(np.linalg.norm(rear[-1, :2] - model.rear_foot_anchor[:2])),
             "arm_reserve_peak_percent": float(100 * np.abs(record.actuator_controls[:, reserves]).max()),
             "chatter_share": float(flips.mean(axis=0).max()),

@@ -121,8 +121,8 @@ contact:
   # ground [attias, Section 2.1]). The slope starts 6 in in front of the pitcher's plate and
   # falls 1 in per ft (atan(1/12) = 4.76 deg) toward home plate (MLB rules as secondary pages
   # give them: baseballrulesacademy.com Rule 2.04, ballfields.com; shared/design/
-  # well-posed-notes.md). The rear-foot point stands at the
-  # plate's front edge, so the slope starts mound_slope_ahead in front of it.
+  # well-posed-notes.md). The rear-foot point stands at the plate's front edge, so the slope
+  # starts mound_slope_ahead in front of it.
   mound_slope: 4.76          # deg
   mound_slope_ahead: 0.152   # m, in +X from the rear-foot anchor
   # Rear (right) foot: a point constraint between the plantar point under the distal end of the

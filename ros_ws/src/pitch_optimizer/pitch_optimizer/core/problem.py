@@ -4,8 +4,8 @@
 (entries ``{term: <name>, <field>: <value>}``, or the bare name; nested lists are flattened),
 its ``duration`` bounds (t = 0 to release), an optional ``follow_through`` (the mesh continued
 past release, as a share of that duration), the ``ground`` the lead foot lands on (``flat``, the
-default, or ``mound``, or a value's name) and the ``parameters`` of its NLP. A string value names an NLP parameter
-(if the step lists it) or a case value (cases.py :meth:`CaseSpec.values`, plus what the pipeline
+default, or ``mound``, or a value's name) and the ``parameters`` of its NLP. A string value
+names an NLP parameter (if the step lists it) or a case value (cases.py :meth:`CaseSpec.values`, plus what the pipeline
 adds: the reference motion, M_ref), except in a term's ``str`` fields (coordinate names); an entry with ``when: <value name>`` is left out where that
 value is 0. :func:`declare` returns the :class:`Problem` that core.transcription assembles.
 """

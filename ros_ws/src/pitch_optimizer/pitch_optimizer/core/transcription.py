@@ -8,8 +8,8 @@ evaluations per interval for a smoothness the piecewise-linear controls of the p
 
 Mesh over normalized time [0, 1] with the duration tf a variable (free final time), from peak
 knee height to release; a problem with a follow-through continues the mesh, at the same step,
-past release (``release`` is then an inner point). Variables
-per mesh point: q, v, a (accelerations: implicit dynamics), u (actuator controls), e
+past release (``release`` is then an inner point). Variables per mesh point: q, v, a
+(accelerations: implicit dynamics), u (actuator controls), e
 (excitations), act (activations), lam (rear-foot constraint force), gamma (the velocity
 correction of the collocation term); all scaled to order one. The objectives, constraints and
 variable bounds are the terms of a declared :class:`~pitch_optimizer.core.problem.Problem`
@@ -47,8 +47,9 @@ class Transcription:
     def __init__(self, model: PitcherModel, muscles: MuscleSet, problem: Problem, n_intervals: int,
                  finite_differences: bool = False):
         self.model, self.muscles, self.problem = model, muscles, problem
-        self.release = n_intervals                 # release at this point: the mesh's last, or
-        self.N = n_intervals + round(problem.follow_through * n_intervals)   # before a follow-through
+        # Release at point n_intervals: the mesh's last, unless a follow-through continues it.
+        self.release = n_intervals
+        self.N = n_intervals + round(problem.follow_through * n_intervals)
         M = self.N + 1
         self.M = M
         self.finite_differences = finite_differences
@@ -169,4 +170,3 @@ class Transcription:
         the pitch, from peak knee height to release, without the follow-through."""
         return {name: value[:len(value) // self.M * (self.release + 1)] if np.ndim(value) else value
                 for name, value in solution.items()}
-
