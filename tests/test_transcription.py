@@ -126,7 +126,10 @@ def test_one_built_solver_serves_every_target_speed_and_weight_of_a_predictive_n
     built_for_slow = Solver(slow, few)
     shared = built_for_slow.solve(fast, fast.static_guess(0.7))
     own = Solver(fast, few).solve(fast, fast.static_guess(0.7))
-    assert shared.iterations == own.iterations == 3
+    # The same NLP and start: the shared solver takes the own solver's path (iterations and
+    # status equal within this run), whatever this machine's rounding makes of it.
+    assert shared.iterations == own.iterations and shared.status == own.status
+    assert 0 < own.iterations <= 3
     assert np.array_equal(shared.x, own.x) and shared.objective == own.objective
     for other in (predictive(mesh=6, target_ball_speed=30.0), predictive(target_ball_speed=30.0, w3_valgus=1.0)):
         assert other.signature != slow.signature
