@@ -43,13 +43,15 @@ def test_the_solve_client_refuses_another_pitcher_than_the_model_nodes_naming_bo
     graph = RosGraph(PitchModelNode)
     try:
         model = graph.call(GetModel, "/pitch_model/get_model", GetModel.Request())
-        client = [sys.executable, "-m", "pitch_optimizer.node.solve_client", "--service-timeout", "3"]
-        other = subprocess.run([*client, "--height", f"{model.height + 0.1:g}", "--mass", f"{model.body_mass:g}"],
+        client = [sys.executable, "-m", "pitch_optimizer.node.solve_client", "--service-timeout"]
+        # a new process may take seconds to discover the model node on a loaded machine: the
+        # refusal returns as soon as the model answers; the second call waits out its timeout
+        other = subprocess.run([*client, "30", "--height", f"{model.height + 0.1:g}", "--mass", f"{model.body_mass:g}"],
                                capture_output=True, text=True, timeout=120)
         assert other.returncode == 1
         assert f"{model.height:g} m, {model.body_mass:g} kg" in other.stderr
         assert f"{model.height + 0.1:g} m, {model.body_mass:g} kg" in other.stderr
-        same = subprocess.run([*client, "--height", f"{model.height!r}", "--mass", f"{model.body_mass!r}"],
+        same = subprocess.run([*client, "15", "--height", f"{model.height!r}", "--mass", f"{model.body_mass!r}"],
                               capture_output=True, text=True, timeout=120)
         assert same.returncode == 1 and "/solve_case is not available" in same.stderr   # checked, then no optimizer
     finally:
