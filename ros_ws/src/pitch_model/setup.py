@@ -24,6 +24,7 @@ setup(
         "console_scripts": [
             "model_node = pitch_model.node.model_node:main",
             "describe = pitch_model.node.describe:main",
+            "export_opensim = pitch_model.core.opensim_export:main",
         ],
     },
 )
