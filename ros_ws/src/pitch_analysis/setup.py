@@ -24,5 +24,6 @@ setup(
         "analysis_node = pitch_analysis.node.analysis_node:main",
         "replay = pitch_analysis.node.replay:main",
         "measured_loads = pitch_analysis.node.measured_loads:main",
+        "opensim_loads = pitch_analysis.node.opensim_loads:main",
     ]},
 )

@@ -78,6 +78,13 @@ defaults:
   # [attias, Section 2.1]) or mound (the regulation slope, pitch_model data/pitcher.yaml):
   # measured and not kept (docs/formulation.md). Step 1 tracks the flat-ground reference.
   lead_ground: flat
+  # The throwing_arm problem's duration (s), fixed: our choice, about the default reference's
+  # time from peak lead-knee height to release (0.7 s) less the stride, so that the arm alone has
+  # time to wind up and throw.
+  arm_duration: 0.3
+  # Its ball speed at release (m/s): our choice, about half a fastball's, as an arm without the
+  # legs' and trunk's work can give.
+  arm_ball_speed: 20.0
 
 # Each formulation declares its two steps (Section 2.2): step 1 tracks the reference motion,
 # step 2 predicts. Entries name terms of pitch_optimizer/core/terms.py; string values name a
@@ -174,6 +181,25 @@ formulations:
       follow_through: follow_through_share
       bounds: [*variable_bounds, {term: rear_foot_slides, pinned_until: rear_foot_pinned_until},
                {term: final_speed, coordinate: pelvis_ty, lower: 0.0}]
+
+  # One step, not a case (a case solves two): the throwing arm alone, the other joints held at the
+  # initial pose, reaching a ball speed at release at the least of Eq. (1)'s effort terms; the
+  # problem that tests/benchmarks/moco_side_by_side.py solves with OpenSim Moco and with ours.
+  # Not "maximize the ball speed": a reward for speed has no optimum inside the bounds here
+  # (measured: 535 m/s at 10 intervals, docs/benchmarks.md).
+  throwing_arm:
+    predictive:
+      duration: [arm_duration, arm_duration]
+      objectives: [*effort]
+      constraints:
+        - {term: ball_speed, target: arm_ball_speed, tolerance: ball_speed_tolerance}
+        - {term: inverse_dynamics, coordinates: &throwing_arm [shoulder_flexion_r, shoulder_abduction_r,
+            shoulder_rotation_r, elbow_flexion_r, pro_sup_r, wrist_deviation_r, wrist_flexion_r]}
+        - collocation
+      bounds:
+        - initial_pose
+        - {term: held_coordinates, free: *throwing_arm}
+        - {term: coordinate_speed, coordinate: elbow_flexion_r, limit: elbow_speed_limit}
 
 cases:
   1: {name: "93 mph", target_ball_speed: 41.6}                       # [attias, Section 2.4]

@@ -65,10 +65,15 @@ def _parser(settings: ProcessingSettings) -> argparse.ArgumentParser:
     parser.add_argument("--output-root", default="", help="run directories (default: $PITCH_OUTPUT_ROOT, else runs/)")
     parser.add_argument("--sensitivity", action="store_true",
                         help=f"also print the peak loads at the cut-offs {hz(settings.sensitivity_cutoffs)} Hz")
+    add_publish_options(parser)
+    return parser
+
+
+def add_publish_options(parser: argparse.ArgumentParser) -> None:
+    """--publish and its options (read by :func:`publish`)."""
     parser.add_argument("--publish", action="store_true", help="publish on /pitch/trajectory for the analysis node instead")
     parser.add_argument("--model-prefix", default="/pitch_model", help="with --publish: the model node whose pitcher is checked")
     parser.add_argument("--analysis-timeout", type=float, default=60.0, help="with --publish: s to wait for /pitch/ucl_load")
-    return parser
 
 
 def load_motion(options, model, after_release: float):
@@ -123,9 +128,10 @@ def sensitivity_table(rows, lab_cutoffs) -> str:
     return "\n".join(lines)
 
 
-def publish(trajectory, model, options, argv) -> int:
-    """Publish ``trajectory`` for a running analysis node after checking the model node's pitcher;
-    print the analysis node's answer. Returns the exit code."""
+def publish(trajectory, model, options, argv, node_name: str = "pitch_measured_loads") -> int:
+    """Publish ``trajectory`` for a running analysis node after checking the model node's pitcher
+    (from node ``node_name``, with the options of :func:`add_publish_options`); print the analysis
+    node's answer. Returns the exit code."""
     from pitch_interfaces.msg import PitchTrajectory, UclLoad
     from pitch_interfaces.srv import GetModel
     from pitch_model.core.pitcher_identity import PitcherIdentity
@@ -138,7 +144,7 @@ def publish(trajectory, model, options, argv) -> int:
             results[msg.run_id] = msg
             arrived.notify_all()
 
-    with client_node("pitch_measured_loads", argv) as node:
+    with client_node(node_name, argv) as node:
         try:
             description = call(node, GetModel, f"{options.model_prefix}/get_model", GetModel.Request(), options.analysis_timeout)
         except ServiceCallError as error:

@@ -69,10 +69,10 @@ def _independent_groups(coordinates) -> list[list]:
     return groups
 
 
-def describe(model: PitcherModel, muscles: MuscleSet | None = None) -> dict:
-    """The OpenSim model of ``model`` (and its ``muscles``) as plain data."""
+def _joints(model: PitcherModel) -> tuple[list, list]:
+    """The CustomJoints (pitcher.yaml's joints, split by :func:`_independent_groups`) and the
+    massless bodies between the parts of a split joint."""
     pitcher = model.pitcher
-    segment = lambda s: {"name": s.name, "mass": s.mass, "com": list(s.com), "inertia": list(s.inertia)}  # noqa: E731
     coordinate = {c.name: c for c in model.coordinates}
     default = dict(zip(model.names, model.initial_pose.tolist()))
     joints, links = [], []
@@ -92,6 +92,19 @@ def describe(model: PitcherModel, muscles: MuscleSet | None = None) -> dict:
                                  "range": [c.lower, c.upper], "default": default[c.name]} for c in group],
             })
             parent = child
+    return joints, links
+
+
+def coordinate_paths(model: PitcherModel) -> dict[str, str]:
+    """Coordinate name -> its OpenSim path, ``/jointset/<joint>/<coordinate>``, in the export."""
+    return {c["name"]: f"/jointset/{j['name']}/{c['name']}" for j in _joints(model)[0] for c in j["coordinates"]}
+
+
+def describe(model: PitcherModel, muscles: MuscleSet | None = None) -> dict:
+    """The OpenSim model of ``model`` (and its ``muscles``) as plain data."""
+    pitcher = model.pitcher
+    segment = lambda s: {"name": s.name, "mass": s.mass, "com": list(s.com), "inertia": list(s.inertia)}  # noqa: E731
+    joints, links = _joints(model)
     welds = [{"name": f"{child}_fixed", "parent": parent, "child": child, "location": list(pitcher.landmarks[at][1])}
              for child, (parent, at) in FIXED_SEGMENTS.items()]
     ball_parent, ball_location = pitcher.landmarks["ball"]
@@ -100,7 +113,7 @@ def describe(model: PitcherModel, muscles: MuscleSet | None = None) -> dict:
     spheres = [{"name": name, "body": pitcher.landmarks[name][0], "location": list(pitcher.landmarks[name][1]),
                 "radius": contact[f"{name}_radius"]} for name in ("lead_heel", "lead_toe")]
     actuators = Actuators.of(model)
-    joint_of = {c["name"]: j["name"] for j in joints for c in j["coordinates"]}
+    paths = coordinate_paths(model)
     description = {
         "name": f"pitcher_{pitcher.height:g}m_{pitcher.body_mass:g}kg",
         "gravity": pitcher.gravity,
@@ -133,7 +146,7 @@ def describe(model: PitcherModel, muscles: MuscleSet | None = None) -> dict:
             "fiber_damping": p.fiber_damping, "activation_dynamics_smoothing": muscles.activation_smoothing,
             # The optimizer's muscles have rigid tendons (pitch_optimizer.core.node_model).
             "ignore_tendon_compliance": True,
-            "coordinate_paths": [f"/jointset/{joint_of[n]}/{n}" for n in names],
+            "coordinate_paths": [paths[n] for n in names],
             "length_function": _length_function(g, muscles.arm_scale),
         })
     return description

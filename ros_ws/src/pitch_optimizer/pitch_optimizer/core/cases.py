@@ -86,8 +86,9 @@ def resolve(case_id: int, overrides: dict, defaults: dict, cases: dict | None = 
     if not MESH_LIMITS[0] <= mesh <= MESH_LIMITS[1]:
         raise RequestError(f"mesh_intervals must be in [{MESH_LIMITS[0]}, {MESH_LIMITS[1]}], got {mesh}")
     formulation = str(overrides.get("formulation") or base["formulation"])
-    if formulation not in cases["formulations"]:
-        raise RequestError(f"formulation must be one of {sorted(cases['formulations'])}, got {formulation!r}")
+    two_steps = sorted(n for n, f in cases["formulations"].items() if set(f) == {"tracking", "predictive"})
+    if formulation not in two_steps:
+        raise RequestError(f"formulation must be one of {two_steps} (a case solves both steps), got {formulation!r}")
     wall = _override("max_wall_time", overrides.get("max_wall_time"), float(defaults["max_wall_time"]))
     return CaseSpec(
         case_id=case_id,

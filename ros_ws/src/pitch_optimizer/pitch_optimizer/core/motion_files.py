@@ -1,18 +1,24 @@
 """Joint trajectories in files: OpenSim ``.mot``/``.sto`` and CSV tables of coordinates over time,
 read into and written from a :class:`.reference_motion.ReferenceMotion` (no ROS).
 
-Columns are our coordinate names (pitcher.yaml, Appendix A sign conventions) or common OpenSim
-names mapped by :data:`DEFAULT_NAME_MAP`; angles in deg or rad as the file says, translations in m.
-:func:`load_reference` also reads measured-pitch tables (:mod:`.measured_pitch`).
+Columns are our coordinate names (pitcher.yaml, Appendix A sign conventions), OpenSim state paths
+``/jointset/<joint>/<coordinate>/value`` of the exported pitcher (:func:`opensim_paths`) or
+common OpenSim names mapped by :data:`DEFAULT_NAME_MAP`; angles in deg or rad as the file says,
+translations in m. :func:`read_table` reads any such file's columns (also for Moco solutions,
+pitch_analysis's ``opensim_solution``); :func:`load_reference` also reads measured-pitch tables
+(:mod:`.measured_pitch`).
 """
 from __future__ import annotations
 
 import csv
+import dataclasses
 import pathlib
 import warnings
 from collections.abc import Mapping
 
 import numpy as np
+
+from pitch_model.core.opensim_export import coordinate_paths
 
 from . import measured_pitch
 from .reference_motion import TRANSLATIONS, ReferenceMotion
@@ -127,7 +133,7 @@ def _read_mot(path: pathlib.Path, in_degrees):
         if key in header:
             if not _is_float(header[key]) or int(float(header[key])) != count:
                 raise ValueError(f"{path}: header says {key}={header[key]} but the file has {count}")
-    return labels, rows, bool(in_degrees)
+    return labels, rows, bool(in_degrees), header
 
 
 def _read_csv(path: pathlib.Path, in_degrees):
@@ -143,7 +149,64 @@ def _read_csv(path: pathlib.Path, in_degrees):
         if len(cells) != len(labels):
             raise ValueError(f"{path}, line {number}: {len(cells)} values for {len(labels)} columns")
         rows.append(_numbers(cells, f"{path}, line {number}"))
-    return labels, rows, True if in_degrees is None else bool(in_degrees)
+    return labels, rows, True if in_degrees is None else bool(in_degrees), {}
+
+
+@dataclasses.dataclass(frozen=True)
+class MotionTable:
+    """A motion file's columns: ``labels``, ``data`` ``[n, len(labels)]`` in the file's units,
+    ``time`` (s, strictly increasing), ``in_degrees`` (its angles' unit) and the ``header``'s
+    ``key=value`` lines (keys lower-case; empty for CSV)."""
+
+    path: pathlib.Path
+    labels: tuple[str, ...]
+    data: np.ndarray
+    time: np.ndarray
+    in_degrees: bool
+    header: dict
+
+
+def read_table(path, in_degrees: bool | None = None) -> MotionTable:
+    """The columns of an OpenSim ``.mot``/``.sto`` file (header up to ``endheader`` with
+    ``inDegrees=yes|no``; ``in_degrees`` for a header without it) or a CSV file (degrees unless
+    ``in_degrees=False``); another suffix by its content. Checks the labels (no duplicate, a
+    ``time`` column), at least 2 rows and the time axis; raises ValueError saying what and where."""
+    path = pathlib.Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path}: no such file")
+    suffix = path.suffix.lower()
+    if suffix in (".mot", ".sto"):
+        reader = _read_mot
+    elif suffix == ".csv":
+        reader = _read_csv
+    else:
+        reader = _read_mot if "endheader" in path.read_text(encoding="utf-8", errors="replace").lower() else _read_csv
+    labels, rows, degrees, header = reader(path, in_degrees)
+    if len(set(labels)) != len(labels):
+        dup = sorted({x for x in labels if labels.count(x) > 1})
+        raise ValueError(f"{path}: duplicate columns {dup}")
+    lower_labels = [x.lower() for x in labels]
+    if "time" not in lower_labels:
+        raise ValueError(f"{path}: no 'time' column (columns: {labels})")
+    if len(rows) < 2:
+        raise ValueError(f"{path}: {len(rows)} data row(s); a motion needs at least 2")
+    data = np.array(rows, dtype=float)
+    time = data[:, lower_labels.index("time")]
+    if not np.all(np.isfinite(time)):
+        raise ValueError(f"{path}: NaN or inf in columns ['time']")
+    if np.any(np.diff(time) <= 0.0):
+        k = int(np.argmax(np.diff(time) <= 0.0))
+        raise ValueError(f"{path}: time is not strictly increasing (row {k + 2}: {time[k + 1]} after {time[k]})")
+    return MotionTable(path, tuple(labels), data, time, degrees, header)
+
+
+def opensim_paths(model) -> dict[str, tuple[str, str]]:
+    """OpenSim path -> ``(coordinate, kind)`` of each coordinate's ``value``, ``speed`` and
+    ``accel`` in ``model``'s exported pitcher, ``/jointset/<joint>/<coordinate>/<kind>``, kind-major
+    in Appendix A order; joints as pitch_model's ``opensim_export.coordinate_paths`` names them (pitcher.yaml's,
+    a joint with a repeated rotation axis split into ``<joint>``, ``<joint>_2``, ...)."""
+    paths = coordinate_paths(model)
+    return {f"{paths[c]}/{kind}": (c, kind) for kind in ("value", "speed", "accel") for c in model.names}
 
 
 def load_reference(path, model, mapping: Mapping | None = None, in_degrees: bool | None = None, pitch_id: str = "",
@@ -156,7 +219,10 @@ def load_reference(path, model, mapping: Mapping | None = None, in_degrees: bool
     ``pitch_id`` and ``after_release`` (s; other files keep all their samples; ``mapping`` and
     ``in_degrees`` do not apply to a table).
 
-    Columns are our coordinate names (pitcher.yaml) or names of :data:`DEFAULT_NAME_MAP`; ``mapping``
+    Columns are our coordinate names (pitcher.yaml), the exported pitcher's
+    ``/jointset/<joint>/<coordinate>/value`` paths (:func:`opensim_paths`; ``speed`` and ``accel``
+    are not read) or names of
+    :data:`DEFAULT_NAME_MAP`; ``mapping``
     adds or overrides entries: ``{column: coordinate}`` or ``{column: (coordinate, scale[, offset])}``
     (scale and offset in the file's units). Coordinates missing from the file are filled from the
     model's initial pose, unknown columns are ignored, values outside Appendix A's bounds are clipped;
@@ -165,41 +231,22 @@ def load_reference(path, model, mapping: Mapping | None = None, in_degrees: bool
     path = pathlib.Path(path)
     if not path.is_file():
         raise ValueError(f"{path}: no such file")
-    suffix = path.suffix.lower()
-    if suffix not in (".mot", ".sto") and measured_pitch.is_table(path, table_mapping):
+    if path.suffix.lower() not in (".mot", ".sto") and measured_pitch.is_table(path, table_mapping):
         if mapping is not None or in_degrees is not None:
             raise ValueError(f"{path}: a measured-pitch table is read by its mapping file; mapping and in_degrees do not apply")
         return measured_pitch.read_visual3d_table(path, model, pitch_id, table_mapping, after_release)
     if pitch_id:
         raise ValueError(f"{path}: pitch_id {pitch_id!r}, but this is not a measured-pitch table "
                          f"(its header names no column of {measured_pitch.load_mapping(table_mapping).source})")
-    if suffix in (".mot", ".sto"):
-        labels, rows, degrees = _read_mot(path, in_degrees)
-    elif suffix == ".csv":
-        labels, rows, degrees = _read_csv(path, in_degrees)
-    else:
-        text = path.read_text(encoding="utf-8", errors="replace")
-        reader = _read_mot if "endheader" in text.lower() else _read_csv
-        labels, rows, degrees = reader(path, in_degrees)
-    if len(set(labels)) != len(labels):
-        dup = sorted({x for x in labels if labels.count(x) > 1})
-        raise ValueError(f"{path}: duplicate columns {dup}")
-    lower_labels = [x.lower() for x in labels]
-    if "time" not in lower_labels:
-        raise ValueError(f"{path}: no 'time' column (columns: {labels})")
-    if len(rows) < 2:
-        raise ValueError(f"{path}: {len(rows)} data row(s); a reference needs at least 2")
-    data = np.array(rows, dtype=float)
+    columns = read_table(path, in_degrees)
+    labels, data, degrees, time = columns.labels, columns.data, columns.in_degrees, columns.time
     if not np.all(np.isfinite(data)):
         bad = sorted({labels[j] for j in np.where(~np.isfinite(data))[1]})
         raise ValueError(f"{path}: NaN or inf in columns {bad}")
-    time = data[:, lower_labels.index("time")]
-    if np.any(np.diff(time) <= 0.0):
-        k = int(np.argmax(np.diff(time) <= 0.0))
-        raise ValueError(f"{path}: time is not strictly increasing (row {k + 2}: {time[k + 1]} after {time[k]})")
 
     names = tuple(model.names)
     table = _parse_mapping(mapping, names)
+    paths = opensim_paths(model)
     q = np.tile(np.asarray(model.initial_pose, dtype=float), (time.size, 1))
     filled_from, unknown = {}, []
     for j, label in enumerate(labels):
@@ -209,6 +256,8 @@ def load_reference(path, model, mapping: Mapping | None = None, in_degrees: bool
             target, scale, offset = label, 1.0, 0.0
         elif label in table:
             target, scale, offset = table[label]
+        elif paths.get(label, ("", ""))[1] == "value":
+            target, scale, offset = paths[label][0], 1.0, 0.0
         else:
             unknown.append(label)
             continue

@@ -123,9 +123,11 @@ def declare(step: str, values: dict, formulation: str = "paper", cases: dict | N
             when = entry.pop("when", None)
             if when is not None and not values[when]:
                 continue
-            literal = {f.name for f in dataclasses.fields(cls) if f.type == "str"}   # names, not values
+            # coordinate names, not values
+            literal = {f.name for f in dataclasses.fields(cls) if f.type in ("str", "tuple[str, ...]")}
             try:
-                terms.append(cls(**{k: v if k in literal else value(v) for k, v in entry.items()}))
+                terms.append(cls(**{k: (tuple(v) if isinstance(v, list) else v) if k in literal else value(v)
+                                    for k, v in entry.items()}))
             except TypeError as error:
                 raise DeclarationError(f"{where}, term {cls.name}: {error}") from error
         built[kind] = tuple(terms)

@@ -211,13 +211,17 @@ class ValgusLoad(Objective):
 @term
 @dataclasses.dataclass(frozen=True)
 class InverseDynamics(Constraint):
-    """Implicit dynamics at every point: rnea - actuator - muscle torques = 0, per peak torque."""
+    """Implicit dynamics at every point: rnea - actuator - muscle torques = 0, per peak torque;
+    of the ``coordinates`` named (default: all; the others held, :class:`HeldCoordinates`)."""
 
     name: ClassVar[str] = "inverse_dynamics"
     outputs: ClassVar[tuple[str, ...]] = ("dyn",)
+    coordinates: tuple[str, ...] = ()
 
     def rows(self, pts):
-        return pts.dyn
+        if not self.coordinates:
+            return pts.dyn
+        return pts.dyn[[pts.model.names.index(c) for c in self.coordinates], :]
 
 
 def pinned_points(until: float, n_intervals: int) -> int:
@@ -494,6 +498,25 @@ class InitialPose(Bound):
     def apply(self, model, lower, upper):
         lower["q"][:, 0] = upper["q"][:, 0] = model.initial_pose if self.pose is None else self.pose
         lower["v"][:, 0] = upper["v"][:, 0] = 0.0
+
+
+@term
+@dataclasses.dataclass(frozen=True)
+class HeldCoordinates(Bound):
+    """Every coordinate but the ``free`` ones held at the model's initial pose, at rest, its actuator
+    off; with the body held, the rear-foot force and velocity correction are zero: the model
+    of a pitcher whose other joints are welds (OpenSim's ModOpReplaceJointsWithWelds)."""
+
+    name: ClassVar[str] = "held_coordinates"
+    free: tuple[str, ...]
+
+    def apply(self, model, lower, upper):
+        held = [k for k, n in enumerate(model.names) if n not in self.free]
+        lower["q"][held] = upper["q"][held] = np.asarray(model.initial_pose)[held, None]
+        for block in ("v", "a", "u"):
+            lower[block][held] = upper[block][held] = 0.0
+        for block in ("lam", "gamma"):
+            lower[block][:] = upper[block][:] = 0.0
 
 
 @term
