@@ -33,18 +33,19 @@ def states(pitcher):
         lower[g.coordinates] = np.maximum(lower[g.coordinates], g.fit_lower)
         upper[g.coordinates] = np.minimum(upper[g.coordinates], g.fit_upper)
     q = rng.uniform(lower, upper, size=(6, model.nq))
-    return q, rng.normal(0.0, 3.0, q.shape), rng.normal(0.0, 20.0, q.shape)
+    return q, rng.normal(0.0, 3.0, q.shape), rng.normal(0.0, 20.0, q.shape), rng.uniform(0.0, 1.0, (6, len(muscles.names)))
 
 
 @pytest.fixture(scope="module")
 def opensim(pitcher, states, tmp_path_factory):
     model, muscles = pitcher
     path = export(tmp_path_factory.mktemp("osim") / "pitcher.osim", model, muscles)
-    q, v, a = states
+    q, v, a, activations = states
     points = {name: [model.pitcher.landmarks[name][0], list(model.pitcher.landmarks[name][1])]
               if name in model.pitcher.landmarks else [name, [0.0, 0.0, 0.0]] for name in POINTS}
     return path, ask_opensim({"kind": "model", "osim": str(path), "coordinates": list(model.names), "q": q.tolist(),
-                              "u": v.tolist(), "udot": a.tolist(), "points": points, "muscles": list(muscles.names)})
+                              "u": v.tolist(), "udot": a.tolist(), "points": points, "muscles": list(muscles.names),
+                              "activations": activations.tolist()})
 
 
 def test_the_model_loads_in_opensim_without_warnings(opensim):
@@ -75,7 +76,7 @@ def test_ball_hands_and_feet_are_where_ours_are_to_a_nanometre(pitcher, states, 
 def test_inverse_dynamics_is_ours_to_a_micronewton_metre(pitcher, states, opensim):
     model, _ = pitcher
     data = model.pin_model.createData()
-    for q, v, a, tau in zip(*states, opensim[1]["inverse_dynamics"]):
+    for q, v, a, tau in zip(*states[:3], opensim[1]["inverse_dynamics"]):
         ours = model.from_pin(pin.rnea(model.pin_model, data, model.to_pin(q), model.to_pin(v), model.to_pin(a)))
         np.testing.assert_allclose(tau, ours, atol=1e-6, rtol=0)
 
@@ -90,6 +91,15 @@ def test_muscle_lengths_and_moment_arms_are_our_polynomials(pitcher, states, ope
     for name, dl, dr in zip(muscles.names, length_error, arm_error):
         print(f"  {name:<9} {dl:.1e} {dr:.1e}")
     assert length_error.max() < 1e-9 and arm_error.max() < 1e-9
+
+
+def test_rigid_tendon_forces_are_ours(pitcher, states, opensim):
+    """DeGrooteFregly2016Muscle with ignore_tendon_compliance at random activations, speeds included."""
+    model, muscles = pitcher
+    q, v, _, activations = states
+    ours = muscles.rigid_tendon_forces(activations, q, v)
+    np.testing.assert_allclose(opensim[1]["tendon_forces"], ours, rtol=1e-9, atol=1e-9)
+    assert np.all(ours > 0.0)
 
 
 def test_opensims_coefficient_order_is_the_nested_one():

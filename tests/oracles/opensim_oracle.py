@@ -8,10 +8,10 @@ so tests call this script instead of importing opensim. stdin: a JSON request wi
   from DeGrooteFregly2016Muscle's curve functions (active_force_length, passive_force_length,
   force_velocity, tendon_force_length).
 - "model": {"osim": path, "coordinates": [name, ...], "q", "u", "udot": [[...], ...],
-  "points": {name: [body, [x, y, z]]}, "muscles": [name, ...]} -> the loaded model's OpenSim log
+  "points": {name: [body, [x, y, z]]}, "muscles": [name, ...], "activations": [[...], ...]} -> the loaded model's OpenSim log
   ("log"), total mass, the constraints' largest position error (m) at the default pose, and per sample: centre of mass and the points (ground frame, m), inverse
   dynamics with every force element off (gravity only; N m or N, in "coordinates" order), muscle
-  path lengths (m) and moment arms ([muscle][coordinate], m).
+  path lengths (m), moment arms ([muscle][coordinate], m) and tendon forces at the activations (N).
 stdout: the JSON answer.
 """
 import json
@@ -20,6 +20,9 @@ import sys
 
 import numpy as np
 import opensim as osim
+
+# No opensim.log in the working directory: OpenSim logs to stdout alone.
+osim.Logger.removeFileSink()
 
 
 def contact(params, radius, states):
@@ -70,7 +73,6 @@ def muscle_curves(params, points):
 
 def model_queries(request):
     log = request["osim"] + ".log"
-    osim.Logger.removeFileSink()
     osim.Logger.addFileSink(log)
     model = osim.Model(request["osim"])
     state = model.initSystem()
@@ -89,8 +91,8 @@ def model_queries(request):
     solver = osim.InverseDynamicsSolver(model)
     model.realizePosition(state)
     out = {"mass": model.getTotalMass(state), "default_constraint_error": max((abs(state.getQErr().get(i)) for i in range(state.getNQErr())), default=0.0), "com": [], "points": [], "inverse_dynamics": [], "lengths": [],
-           "moment_arms": []}
-    for q, u, udot in zip(request["q"], request["u"], request["udot"]):
+           "moment_arms": [], "tendon_forces": []}
+    for q, u, udot, activation in zip(request["q"], request["u"], request["udot"], request["activations"]):
         for c, value, speed in zip(coords, q, u):
             c.setValue(state, value, False)
             c.setSpeedValue(state, speed)
@@ -104,6 +106,10 @@ def model_queries(request):
         tau = solver.solve(state, accelerations)
         out["inverse_dynamics"].append([tau.get(k) for k in slot])
         out["lengths"].append([m.getLength(state) for m in muscles])
+        for m, a in zip(muscles, activation):
+            m.setActivation(state, a)
+        model.realizeDynamics(state)
+        out["tendon_forces"].append([m.getTendonForce(state) for m in muscles])
         out["moment_arms"].append([[m.computeMomentArm(state, c) for c in coords] for m in muscles])
     osim.Logger.removeFileSink()
     with open(log, encoding="utf-8") as stream:

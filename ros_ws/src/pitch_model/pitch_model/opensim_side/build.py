@@ -12,6 +12,9 @@ import sys
 import numpy as np
 import opensim as osim
 
+# No opensim.log in the working directory: OpenSim logs to stdout alone.
+osim.Logger.removeFileSink()
+
 
 def _vec3(v) -> osim.Vec3:
     return osim.Vec3(*(float(x) for x in v))
