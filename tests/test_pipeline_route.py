@@ -51,7 +51,7 @@ def test_the_solve_client_refuses_another_pitcher_than_the_model_nodes_naming_bo
         assert other.returncode == 1
         assert f"{model.height:g} m, {model.body_mass:g} kg" in other.stderr
         assert f"{model.height + 0.1:g} m, {model.body_mass:g} kg" in other.stderr
-        same = subprocess.run([*client, "15", "--height", f"{model.height!r}", "--mass", f"{model.body_mass!r}"],
+        same = subprocess.run([*client, "8", "--height", f"{model.height!r}", "--mass", f"{model.body_mass!r}"],
                               capture_output=True, text=True, timeout=120)
         assert same.returncode == 1 and "/solve_case is not available" in same.stderr   # checked, then no optimizer
     finally:
