@@ -18,10 +18,13 @@ MAIN_JOB = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "main_job.p
 
 
 def start_job(tmp_path) -> tuple[subprocess.Popen, queue.Queue]:
-    """The main job in a session of its own (as a terminal runs a command), and its output lines."""
+    """The main job in a session of its own, with Ctrl-C's default action (as a terminal runs a
+    command, even where this suite runs with SIGINT ignored, as a shell's background job does),
+    and its output lines."""
     env = dict(os.environ, PITCH_OUTPUT_ROOT=str(tmp_path))
     job = subprocess.Popen([sys.executable, str(MAIN_JOB), "--case", "1", "--mesh", "10"],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, start_new_session=True)
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env, start_new_session=True,
+                           preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     lines = queue.Queue()
     threading.Thread(target=lambda: [lines.put(line) for line in job.stdout], daemon=True).start()
     return job, lines
