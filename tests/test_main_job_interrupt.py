@@ -81,9 +81,7 @@ def wait_until_gone(pids: set[int], timeout: float) -> set[int]:
 def test_ctrl_c_mid_solve_stops_the_main_job_within_seconds(tmp_path):
     job, lines = start_job(tmp_path)
     try:
-        # Mid-solve on any machine: step 2 has begun (a loaded machine's "iteration 25" may come as
-        # the solve ends, and Ctrl-C then finds nothing to stop).
-        wait_for(lines, "[predictive] iteration     0", timeout=180)
+        wait_for(lines, "iteration    25", timeout=180)   # well into step 1
         processes = descendants(job.pid)
         assert len(processes) >= 4   # the three nodes and the solve client
         os.killpg(job.pid, signal.SIGINT)
