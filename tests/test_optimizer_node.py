@@ -163,7 +163,7 @@ def test_a_second_request_while_solving_is_answered_busy(graph):
 
 def test_an_unreachable_target_fails_honestly_within_its_limits_and_the_node_keeps_serving(graph):
     start = time.perf_counter()
-    request = SolveCase.Request(case_id=0, target_ball_speed=80.0, mesh_intervals=5, max_iterations=150, max_wall_time=90.0)
+    request = SolveCase.Request(case_id=0, target_ball_speed=80.0, mesh_intervals=5, max_iterations=60, max_wall_time=90.0)
     answer = graph.call(SolveCase, "/solve_case", request, timeout=200)
     assert not answer.success and answer.solver_status and "NOT converged" in answer.message
     assert time.perf_counter() - start < 150

@@ -21,8 +21,9 @@ def two_cases(pitcher):
     exact = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers,
                        tracking_hessian_approximation="exact")
     after_four = len(solvers)
-    solve_case(pitcher, muscles, resolve(2, {"max_wall_time": 100.0}, LIMITS), tolerance=1e-4, cache=cache,
-               solvers=solvers)
+    budget = solve_case(pitcher, muscles, resolve(2, {"max_wall_time": 1e-3}, LIMITS), tolerance=1e-4, cache=cache,
+                        solvers=solvers)            # step 1 reused; step 2 stopped at its first iteration
+    assert budget.status == "Maximum_WallTime_Exceeded" and budget.tracking_reused
     return first, second, tight, exact, (built, after_four, len(solvers))
 
 

@@ -29,7 +29,7 @@ from pitch_optimizer.core.results import DEFAULT_REFERENCE
 from pitch_optimizer.node.optimizer_node import PitchOptimizerNode
 from pitch_optimizer.node.solve_client import report, solve
 
-MESH = 11   # 10 and 12 end Infeasible_Problem_Detected since the assembled derivatives (rounding; README)
+MESH = 5    # the pipeline tests' mesh (docs/decisions.md)
 
 
 def collect(graph, topic, msg_type):
