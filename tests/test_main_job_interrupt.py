@@ -71,11 +71,18 @@ def alive(pids: set[int]) -> set[int]:
     return running
 
 
-def wait_until_gone(pids: set[int], timeout: float) -> set[int]:
+def wait_until_gone(pids: set[int], timeout: float) -> dict[int, str]:
+    """The ``pids`` still running after ``timeout`` s, with their command lines."""
     deadline = time.time() + timeout
     while alive(pids) and time.time() < deadline:
         time.sleep(0.2)
-    return alive(pids)
+    left = {}
+    for pid in alive(pids):
+        try:
+            left[pid] = open(f"/proc/{pid}/cmdline").read().replace("\0", " ").strip()
+        except OSError:
+            continue
+    return left
 
 
 def test_ctrl_c_mid_solve_stops_the_main_job_within_seconds(tmp_path):
@@ -93,7 +100,7 @@ def test_ctrl_c_mid_solve_stops_the_main_job_within_seconds(tmp_path):
             os.killpg(job.pid, signal.SIGKILL)
     assert job.returncode == 130
     assert stopped_after < 15.0
-    assert wait_until_gone(processes, timeout=5.0) == set()
+    assert wait_until_gone(processes, timeout=5.0) == {}
     runs = [d for d in tmp_path.iterdir() if d.is_dir()]
     assert len(runs) == 1 and not (runs[0] / "summary.json").exists()
     with np.load(runs[0] / "solution.npz") as saved:
@@ -110,7 +117,7 @@ def test_a_killed_main_job_leaves_no_node_running(tmp_path):
         assert len(processes) >= 4
         job.kill()
         job.wait(timeout=10)
-        assert wait_until_gone(processes, timeout=20.0) == set()
+        assert wait_until_gone(processes, timeout=20.0) == {}
     finally:
         job.kill()
         for pid in alive(processes):   # a failed test leaves nothing behind either

@@ -16,10 +16,14 @@ def two_cases(pitcher):
     first = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers)
     second = solve_case(pitcher, muscles, resolve(2, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers)
     built = len(solvers)
+
+    def step_1_only(progress):   # step 2 stopped at its first iteration: these two test step 1
+        return progress.phase == "tracking"
+
     tight = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers,
-                       tracking_tolerance=1e-3)
+                       tracking_tolerance=1e-3, report=step_1_only)
     exact = solve_case(pitcher, muscles, resolve(1, {}, LIMITS), tolerance=1e-4, cache=cache, solvers=solvers,
-                       tracking_hessian_approximation="exact")
+                       tracking_hessian_approximation="exact", report=step_1_only)
     after_four = len(solvers)
     budget = solve_case(pitcher, muscles, resolve(2, {"max_wall_time": 1e-3}, LIMITS), tolerance=1e-4, cache=cache,
                         solvers=solvers)            # step 1 reused; step 2 stopped at its first iteration
