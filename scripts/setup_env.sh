@@ -25,7 +25,7 @@ fi
 deps_hash="$(_hash_of "$ROOT/requirements.txt" "$ROOT/constraints.txt" "$ROOT/scripts/repair_ros_wheels.py")"
 if [ "$(cat "$VENV/.deps_hash" 2>/dev/null)" != "$deps_hash" ]; then
   _log "installing pinned packages (first run: about a minute)"
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-compile \
+  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
     -r "$ROOT/requirements.txt" -c "$ROOT/constraints.txt"
   "$VENV/bin/python" "$ROOT/scripts/repair_ros_wheels.py" "$VENV"
   echo "$deps_hash" > "$VENV/.deps_hash"
@@ -37,7 +37,7 @@ if [ "$(cat "$REFERENCE_VENV/.deps_hash" 2>/dev/null)" != "$reference_hash" ]; t
   _log "installing the muscle-geometry reference model into $REFERENCE_VENV"
   [ -x "$REFERENCE_VENV/bin/python" ] || "$PYTHON_BIN" -m venv "$REFERENCE_VENV"
   # --no-deps: MyoSuite's own requirements (gymnasium, torch...) are not needed to read its model.
-  "$REFERENCE_VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-compile --no-deps \
+  "$REFERENCE_VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps \
     -r "$ROOT/tools/requirements-fit.txt"
   echo "$reference_hash" > "$REFERENCE_VENV/.deps_hash"
 fi
