@@ -37,7 +37,10 @@ def repair(venv: pathlib.Path) -> int:
             continue
         for broken, real in table.items():
             text = text.replace(broken, real)
-        path.write_text(text, errors="surrogateescape")
+        # A new file renamed over the old: an installer's hard link to its cache keeps the original.
+        partial = path.with_name(path.name + ".partial")
+        partial.write_text(text, errors="surrogateescape")
+        partial.replace(path)
         fixed += 1
     return fixed
 

@@ -22,10 +22,17 @@ if [ ! -x "$VENV/bin/python" ]; then
   "$PYTHON_BIN" -m venv "$VENV"
 fi
 
+# uv installs the same pinned set as pip, about 5 times faster (measured 2026-12-23: 15 s against
+# 82 s on two cores; docs/decisions.md). It lives in .venv, its cache in the repository.
+_uv() {
+  [ -x "$VENV/bin/uv" ] || "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check uv==0.13.15
+  UV_CACHE_DIR="$ROOT/.uv-cache" "$VENV/bin/uv" "$@"
+}
+
 deps_hash="$(_hash_of "$ROOT/requirements.txt" "$ROOT/constraints.txt" "$ROOT/scripts/repair_ros_wheels.py")"
 if [ "$(cat "$VENV/.deps_hash" 2>/dev/null)" != "$deps_hash" ]; then
-  _log "installing pinned packages (first run: about a minute)"
-  "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
+  _log "installing pinned packages (first run: under a minute)"
+  _uv pip install --quiet --python "$VENV/bin/python" \
     -r "$ROOT/requirements.txt" -c "$ROOT/constraints.txt"
   "$VENV/bin/python" "$ROOT/scripts/repair_ros_wheels.py" "$VENV"
   echo "$deps_hash" > "$VENV/.deps_hash"
@@ -37,7 +44,7 @@ if [ "$(cat "$REFERENCE_VENV/.deps_hash" 2>/dev/null)" != "$reference_hash" ]; t
   _log "installing the muscle-geometry reference model into $REFERENCE_VENV"
   [ -x "$REFERENCE_VENV/bin/python" ] || "$PYTHON_BIN" -m venv "$REFERENCE_VENV"
   # --no-deps: MyoSuite's own requirements (gymnasium, torch...) are not needed to read its model.
-  "$REFERENCE_VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps \
+  _uv pip install --quiet --python "$REFERENCE_VENV/bin/python" --no-deps \
     -r "$ROOT/tools/requirements-fit.txt"
   echo "$reference_hash" > "$REFERENCE_VENV/.deps_hash"
 fi
