@@ -22,18 +22,26 @@ if [ ! -x "$VENV/bin/python" ]; then
   "$PYTHON_BIN" -m venv "$VENV"
 fi
 
-# uv installs the same pinned set as pip, about 5 times faster (measured 2026-12-23: 15 s against
-# 82 s on two cores; docs/decisions.md). It lives in .venv, its cache in the repository.
-_uv() {
-  [ -x "$VENV/bin/uv" ] || "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check uv==0.13.15
-  UV_CACHE_DIR="$ROOT/.uv-cache" "$VENV/bin/uv" "$@"
+# _install PYTHON ARGS...: pip install ARGS into PYTHON's environment. uv installs the same pinned
+# set about 5 times faster (measured 2026-12-23: 15 s against 82 s on two cores; docs/decisions.md),
+# trusting the system's certificates as pip's configuration may; where uv fails, pip does it.
+# uv lives in .venv, its cache in the repository.
+_install() {
+  local python="$1"
+  shift
+  [ -x "$VENV/bin/uv" ] || "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check uv==0.13.15 || true
+  if [ -x "$VENV/bin/uv" ] && UV_CACHE_DIR="$ROOT/.uv-cache" "$VENV/bin/uv" pip install --quiet --system-certs \
+      --python "$python" "$@"; then
+    return 0
+  fi
+  _log "uv could not install; pip installs instead"
+  "$python" -m pip install --quiet --disable-pip-version-check "$@"
 }
 
 deps_hash="$(_hash_of "$ROOT/requirements.txt" "$ROOT/constraints.txt" "$ROOT/scripts/repair_ros_wheels.py")"
 if [ "$(cat "$VENV/.deps_hash" 2>/dev/null)" != "$deps_hash" ]; then
   _log "installing pinned packages (first run: under a minute)"
-  _uv pip install --quiet --python "$VENV/bin/python" \
-    -r "$ROOT/requirements.txt" -c "$ROOT/constraints.txt"
+  _install "$VENV/bin/python" -r "$ROOT/requirements.txt" -c "$ROOT/constraints.txt"
   "$VENV/bin/python" "$ROOT/scripts/repair_ros_wheels.py" "$VENV"
   echo "$deps_hash" > "$VENV/.deps_hash"
 fi
@@ -44,8 +52,7 @@ if [ "$(cat "$REFERENCE_VENV/.deps_hash" 2>/dev/null)" != "$reference_hash" ]; t
   _log "installing the muscle-geometry reference model into $REFERENCE_VENV"
   [ -x "$REFERENCE_VENV/bin/python" ] || "$PYTHON_BIN" -m venv "$REFERENCE_VENV"
   # --no-deps: MyoSuite's own requirements (gymnasium, torch...) are not needed to read its model.
-  _uv pip install --quiet --python "$REFERENCE_VENV/bin/python" --no-deps \
-    -r "$ROOT/tools/requirements-fit.txt"
+  _install "$REFERENCE_VENV/bin/python" --no-deps -r "$ROOT/tools/requirements-fit.txt"
   echo "$reference_hash" > "$REFERENCE_VENV/.deps_hash"
 fi
 
