@@ -18,16 +18,17 @@ LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 300.0}
 
 @pytest.fixture(scope="module")
 def held_and_free(pitcher):
-    """Step 2 without the condition, then with it by continuation (the pipeline's way where the
-    supported problem is infeasible from step 1), from one step 1."""
+    """From one step 1, step 2: without the condition; with it directly from step 1 (the default);
+    with it by continuation (the pipeline's way where the direct solve is infeasible)."""
     muscles = MuscleSet.build(pitcher)
     cache, solvers = TrackingCache(), SolverCache()
-    free = solve_case(pitcher, muscles, resolve(1, {"support_fraction": 0.0}, LIMITS), tolerance=1e-4, cache=cache,
-                      solvers=solvers)
+    free, held = [solve_case(pitcher, muscles, resolve(1, {"support_fraction": f}, LIMITS), tolerance=1e-4, cache=cache,
+                             solvers=solvers) for f in (0.0, 0.2)]
     phases = []
-    held = solve_case(pitcher, muscles, resolve(1, {"support_fraction": 0.2}, LIMITS), tolerance=1e-4, cache=cache,
-                      solvers=solvers, support_continuation="always", report=lambda p: phases.append((p.phase, p.iteration)))
-    return held, free, phases
+    continued = solve_case(pitcher, muscles, resolve(1, {"support_fraction": 0.2}, LIMITS), tolerance=1e-4, cache=cache,
+                           solvers=solvers, support_continuation="always",
+                           report=lambda p: phases.append((p.phase, p.iteration)))
+    return held, free, continued, phases
 
 
 def vertical_ground_reaction(pitcher, solution) -> np.ndarray:
@@ -54,7 +55,7 @@ def test_support_points_are_the_mesh_points_of_the_last_share_of_the_motion():
 
 
 def test_the_feet_carry_the_body_weight_over_the_last_fifth_only_when_asked(held_and_free, pitcher):
-    held, free, _ = held_and_free
+    held, free, _, _ = held_and_free
     assert held.converged and free.converged, (held.status, free.status)
     assert held.tracking_reused                   # one step 1: only step 2 differs
     load = load_cases()["defaults"]["support_load_bw"] * pitcher.body_weight
@@ -70,7 +71,7 @@ def test_the_feet_carry_the_body_weight_over_the_last_fifth_only_when_asked(held
 def test_by_continuation_step_2_solves_without_support_then_with_it_from_that_optimum(held_and_free, pitcher):
     """What the pipeline does when IPOPT finds the supported problem infeasible from step 1
     (Case 2 at 50 intervals): here forced with support_continuation="always"."""
-    continued, _, phases = held_and_free
+    _, _, continued, phases = held_and_free
     assert continued.converged, continued.status
     order = [phase for k, (phase, _) in enumerate(phases) if k == 0 or phases[k - 1][0] != phase]
     assert order == ["unsupported", "supported"]
