@@ -11,6 +11,7 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.pop("ROS_STATIC_PEERS", None)
 os.environ["PITCH_COMPILE_FLAGS"] = "-O0 -fPIC -shared"
 
+import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 import rclpy  # noqa: E402
 from rclpy.executors import MultiThreadedExecutor  # noqa: E402
@@ -19,7 +20,9 @@ from rclpy.node import Node  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 
 from pitch_interfaces.msg import PitchTrajectory, UclLoad  # noqa: E402
+from pitch_model.core.actuators import Actuators  # noqa: E402
 from pitch_model.core.model import PitcherModel  # noqa: E402
+from pitch_model.core.muscles import MuscleSet  # noqa: E402
 from pitch_model.node.ros_common import LATCHED, call, spin_in_background  # noqa: E402
 
 
@@ -27,6 +30,12 @@ from pitch_model.node.ros_common import LATCHED, call, spin_in_background  # noq
 def pitcher() -> PitcherModel:
     """The default pitcher (1.905 m, 97.5 kg), built once."""
     return PitcherModel.build()
+
+
+@pytest.fixture(scope="session")
+def pitcher_muscles(pitcher) -> MuscleSet:
+    """The default pitcher's 15 muscles, built once."""
+    return MuscleSet.build(pitcher)
 
 
 def rnea_with_point_forces(pitcher, q, v, a, frames, forces):
@@ -104,3 +113,23 @@ def analysis_node(**parameters):
 
     overrides = [Parameter(k, value=v) for k, v in parameters.items()]
     return lambda context: PitchAnalysisNode(context=context, parameter_overrides=overrides)
+
+
+def smooth_arm_motion(pitcher, muscles, node, intervals: int, amplitude: float = 0.3, duration: float = 0.3):
+    """(t, q, v, a, u, e, act, lam), [points, rows] SI: the 7 arm coordinates swinging as one sine
+    period of ``amplitude`` (rad) over ``duration`` (s) from the initial pose, the rest held; every
+    actuator's control is what the dynamics need at each mesh point of ``node``
+    (pitch_optimizer core.node_model.node_function), the muscles off."""
+    t = np.linspace(0.0, duration, intervals + 1)
+    arm = [pitcher.names.index(n) for n in pitcher.pitcher.reserve_coordinates]
+    w = 2 * np.pi / duration
+    q = np.tile(pitcher.initial_pose, (len(t), 1))
+    v, a = np.zeros_like(q), np.zeros_like(q)
+    q[:, arm] += amplitude * np.sin(w * t)[:, None]
+    v[:, arm] = amplitude * w * np.cos(w * t)[:, None]
+    a[:, arm] = -amplitude * w ** 2 * np.sin(w * t)[:, None]
+    e = act = np.zeros((len(t), len(muscles.names)))
+    lam, u = np.zeros((len(t), 3)), np.zeros_like(q)
+    unforced = np.array(node.map(len(t))(q=q.T, v=v.T, a=a.T, u=u.T, e=e.T, act=act.T, lam=lam.T)["dyn"]).T
+    u = unforced * pitcher.peak_torques / Actuators.of(pitcher).peak_torques
+    return t, q, v, a, u, e, act, lam

@@ -12,11 +12,12 @@ import pytest
 from pitch_analysis.core.opensim_solution import read_solution
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.opensim_export import coordinate_paths, export, to_ground
+from pitch_optimizer.core.collocation_error import midpoint_residuals, record_error
 from pitch_optimizer.core.transcription import Transcription
 
 sys.path.insert(0, str(pathlib.Path(__file__).parent / "benchmarks"))
 import moco_side_by_side as benchmark  # noqa: E402
-from moco_requests import arm_request  # noqa: E402
+from moco_requests import arm_request, free_coordinates  # noqa: E402
 
 
 def test_moco_reports_the_objective_our_nlp_gives_its_iterate(pitcher, tmp_path):
@@ -35,6 +36,12 @@ def test_moco_reports_the_objective_our_nlp_gives_its_iterate(pitcher, tmp_path)
               "e": record.excitations.T, "act": record.activations.T, "lam": np.zeros((3, tr.M)), "gamma": np.zeros((3, tr.M))}
     ours = float(tr.outputs(tr.pack(problem.duration[0], values), tr.parameter_values)[-1])
     assert ours == pytest.approx(moco["objective"], rel=1e-9)
+    # Its collocation error, from the record read back, is the one of our NLP's arrays
+    free = free_coordinates(pitcher, problem)
+    solution = tr.unpack(tr.pack(problem.duration[0], values))
+    direct = midpoint_residuals(tr.node, solution["time"], *(solution[k] for k in ("q", "v", "a", "u", "e", "act", "lam")))
+    rows = [pitcher.names.index(n) for n in free]
+    assert record_error(tr.node, record, pitcher.names, free).peak == pytest.approx(np.abs(direct[:, rows]).max(), rel=1e-9)
 
 
 def test_moco_welds_the_held_joints_at_the_initial_pose(pitcher, tmp_path):

@@ -13,8 +13,11 @@ targets: the pelvis's drop below its height at peak knee height (m, target <= 0.
 of mass's drop by release (m) and the potential energy it gave (J), how far the rear foot slid
 from its anchor by release (m), the arm reserves' peak (% of peak torque, target within 25),
 chatter (the largest share of mesh points at which a control's step changes sign by more than
-5 % of its range both ways, target 0) and the RMS distance of the motion to the reference (deg,
-joint angles, time normalized).
+5 % of its range both ways, target 0), the share of the release ball speed gained in the last
+interval, the RMS distance of the motion to the reference (deg, joint angles, time normalized) and
+the collocation error (pitch_optimizer core.collocation_error: the dynamics residual between mesh
+points, as a share of peak torque) and the ball speed that the last interval's controls make when
+played forward from the point before release (pitch_optimizer core.forward_play).
 """
 from __future__ import annotations
 
@@ -34,6 +37,8 @@ from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_optimizer.core.cases import resolve
+from pitch_optimizer.core.collocation_error import record_error
+from pitch_optimizer.core.forward_play import played_forward
 from pitch_optimizer.core.pipeline import solve_case
 from pitch_optimizer.core.reference import default_reference
 from pitch_optimizer.core.reference_motion import TRANSLATIONS
@@ -69,6 +74,7 @@ def targets(model, record, reference) -> dict:
     angles = [i for i, n in enumerate(names) if n not in TRANSLATIONS]
     rms = np.sqrt(np.mean((record.q[:, angles] - reference.at(t_ref)[0][:, angles]) ** 2))
     data = model.pin_model.createData()
+    ball = np.linalg.norm(record.ball_velocity, axis=1)
     com = np.array([pin.centerOfMass(model.pin_model, data, qk)[2] for qk in model.to_pin(record.q)])
     return {"pelvis_drop_m": float(pelvis[0] - pelvis.min()),
             "com_drop_m": float(com[0] - com[-1]),
@@ -77,6 +83,7 @@ def targets(model, record, reference) -> dict:
             "rear_foot_slide_m": float(np.linalg.norm(rear[-1, :2] - model.rear_foot_anchor[:2])),
             "arm_reserve_peak_percent": float(100 * np.abs(record.actuator_controls[:, reserves]).max()),
             "chatter_share": float(flips.mean(axis=0).max()),
+            "ball_speed_share_last_interval": float((ball[-1] - ball[-2]) / ball[-1]),
             "rms_to_reference_deg": float(np.degrees(rms))}
 
 
@@ -114,6 +121,13 @@ def main(argv=None):
           f"at {analysis.peak_ucl_progress:.0f} %")
     for name, value in targets(model, record, reference).items():
         print(f"  {name:38s} {value:9.3f}")
+    node = result.transcription.node
+    error = record_error(node, record, model.names)
+    print(f"  collocation error: {error.peak:.2f} of peak torque ({error.coordinate}, interval {error.interval + 1} "
+          f"of {args.mesh}); {error.release_interval:.2f} in the last interval")
+    _, played = played_forward(model, node, record, start=len(record.time) - 2)
+    print(f"  played forward over the last interval, the ball leaves at {played[-1]:.2f} m/s "
+          f"(the solution: {np.linalg.norm(record.ball_velocity[-1]):.2f})")
     return 0 if result.converged else 1
 
 

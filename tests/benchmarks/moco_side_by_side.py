@@ -20,7 +20,8 @@ iterations as they come.
 
 Prints, per problem and solver: wall time (set-up included), iterations, status, objective, ball
 speed at release, peak UCL load and peak elbow varus moment (by our analysis of each solution),
-then the RMS difference of the two solutions' joint angles (deg, over normalized time). The
+whether each solution is a motion of the model (its collocation error; for the arm, the ball
+speed its controls make when played forward, pitch_optimizer core.forward_play), then the RMS difference of the two solutions' joint angles (deg, over normalized time). The
 headline is Moco's wall time over ours, with the objectives' relative difference (agreement
 means within 1 %). At the cap, Moco's last IPOPT line gives its objective and primal
 infeasibility.
@@ -47,6 +48,9 @@ from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.opensim_export import export
 from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_optimizer.core.cases import resolve
+from pitch_optimizer.core.collocation_error import record_error
+from pitch_optimizer.core.forward_play import played_forward
+from pitch_optimizer.core.node_model import node_function
 from pitch_optimizer.core.pipeline import solve_case
 from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.results import trajectory_record
@@ -131,6 +135,8 @@ def compare(name: str, model, muscles, ours: dict, moco: dict, welded: bool) -> 
             figures = f"{'-':>9} {'-':>13} {'-':>10}"
         iterations = f"{row['iterations']:5d}" if row["iterations"] is not None else f"{'-':>5}"
         print(f"{name}: {label:6} {row['wall_time']:8.1f} {iterations} {row['objective']:12.6g} {figures}   {row['status']}")
+    for label, record in records.items():
+        check(name, label, model, muscles, record, ours["free"] if welded else None)
     gap = abs(moco["objective"] - ours["objective"]) / abs(ours["objective"])
     if "Moco" in records:
         free = [model.names.index(n) for n in ours["free"]]
@@ -141,6 +147,19 @@ def compare(name: str, model, muscles, ours: dict, moco: dict, welded: bool) -> 
     agree = "optima agree" if gap <= 0.01 and moco["solution"] else "optima do not agree"
     print(f"{name}: headline: Moco's wall time / ours = {moco['wall_time'] / ours['wall_time']:.1f} "
           f"({agree}: objectives {100 * gap:.2f} % apart)", flush=True)
+
+
+def check(name: str, label: str, model, muscles, record, free) -> None:
+    """Is the solution a motion of the model? Its collocation error and, for the welded arm
+    (``free``: its moving coordinates), the ball speed its controls make when played forward."""
+    node = node_function(model, muscles)
+    error = record_error(node, record, model.names, free)
+    line = (f"{name}: {label:6} collocation error {error.peak:.3f} of peak torque ({error.coordinate}, interval "
+            f"{error.interval + 1} of {len(record.time) - 1}), {error.release_interval:.3f} in the last")
+    if free is not None:
+        _, speed = played_forward(model, node, record, free=free)
+        line += f"; played forward, the ball leaves at {speed[-1]:.2f} m/s"
+    print(line, flush=True)
 
 
 def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathlib.Path, log) -> None:
