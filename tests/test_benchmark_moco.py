@@ -27,6 +27,9 @@ def test_moco_reports_the_objective_our_nlp_gives_its_iterate(pitcher, tmp_path)
     osim = export(tmp_path / "pitcher.osim", pitcher, muscles)
     request = arm_request(pitcher, muscles, problem, tr, tr.static_guess(problem.duration[0]), osim, tmp_path,
                           benchmark.TOLERANCE, max_iterations=3)
+    least = next(t.lower for t in problem.constraints if t.name == "coordinate_bound")   # deg
+    abduction = request["steps"][0]["states"][f"{coordinate_paths(pitcher)['shoulder_abduction_r']}/value"]
+    assert abduction[0] == pytest.approx(np.radians(least), abs=1e-12)    # the bound, as Moco's state bound
     moco = benchmark.solve_moco(request, cap=300.0)["steps"]["throwing_arm"]
     assert moco["status"] == "Maximum_Iterations_Exceeded" and not moco["success"] and 0 < moco["iterations"] <= 3
     assert not list(pathlib.Path.cwd().glob("delete_this_to_stop_optimization_*"))   # Moco's file, in tmp_path

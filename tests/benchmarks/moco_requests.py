@@ -30,6 +30,8 @@ lead_foot_planted_at_release  MocoFinalOutputGoal on the sum (second output, "ad
 lead_foot_still_at_release    three MocoFinalOutputGoals on ``/bodyset/foot_l|linear_velocity``
                               (our foot_vel: the foot_l frame's origin), index 0, 1, 2, in +-tol
 initial_activation            MocoInitialActivationGoal, endpoint constraint (a(0) = e(0))
+coordinate_bound              the coordinate's state bounds, narrowed (ours: a constraint row per
+                              mesh point; the same feasible set)
 lead_foot_speed (W2)          MocoFinalOutputGoal cost, the same output's norm, exponent 2,
                               weight W2 / v_ref^2
 inverse_dynamics, rear_foot_  the model (PointConstraint of the rear foot, the spheres, the
@@ -80,6 +82,7 @@ from __future__ import annotations
 import inspect
 import math
 import pathlib
+import types
 
 import numpy as np
 
@@ -178,6 +181,10 @@ def step_request(model, muscles, problem, tr, tolerance: float, solution: pathli
                           "operation": "addition", "index": 4, "bounds": [least, math.inf]})
         elif term.name == "initial_activation":
             step["initial_activation"] = True
+        elif term.name == "coordinate_bound":
+            path = f"{paths[term.coordinate]}/value"
+            least, most = term.bounds(types.SimpleNamespace(model=model))
+            states[path] = [max(states[path][0], least), min(states[path][1], most), states[path][2]]
         elif term.name == "lead_foot_still_at_release":
             goals.extend({"name": f"{term.name}_{axis}", "output": FOOT, "index": i,
                           "bounds": [-term.tolerance, term.tolerance]} for i, axis in enumerate("xyz"))

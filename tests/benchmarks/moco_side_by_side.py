@@ -2,7 +2,7 @@
 one run.
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/moco_side_by_side.py [--problems arm
-case1] [--arm-mesh 10] [--case-mesh 50] [--moco-cap 3600] [--verify-cap 300] [--verbose] [--output DIR]`.
+case1] [--arm-mesh 50] [--case-mesh 50] [--moco-cap 3600] [--verify-cap 300] [--verbose] [--output DIR]`.
 
 - ``arm``: cases.yaml's ``throwing_arm``, then Moco again from our optimum (do the optima agree?). The 7 right-arm coordinates move, with their reserve
   actuators and the 15 muscles; every other joint is held at the initial pose (a weld in
@@ -202,7 +202,8 @@ def run_case1(model, muscles, mesh: int, cap: float, out: pathlib.Path, log) -> 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--problems", nargs="+", choices=("arm", "case1"), default=["arm", "case1"])
-    parser.add_argument("--arm-mesh", type=int, default=10, help="mesh intervals of the arm problem (both solvers)")
+    parser.add_argument("--arm-mesh", type=int, default=50,
+                        help="mesh intervals of the arm problem (both solvers; below 50 its optimum is no motion of the model)")
     parser.add_argument("--case-mesh", type=int, default=50, help="mesh intervals of Case 1 (both; the node's default)")
     parser.add_argument("--moco-cap", type=float, default=3600.0, help="s per problem: Moco is stopped there")
     parser.add_argument("--verify-cap", type=float, default=300.0, help="s: Moco from our arm optimum is stopped there")

@@ -94,6 +94,11 @@ defaults:
   # they are of order 0.01 to 100, as IPOPT asks of a problem's derivatives (Ipopt wiki, Hints
   # and Tricks, "Scaling of the optimization problem", projects.coin-or.org/Ipopt/wiki/HintsAndTricks).
   arm_objective_scale: 1.0e+6
+  # Its least shoulder abduction (deg): the start's, Appendix A's initial pose [attias]. Appendix
+  # A's own bound, 0, is the Y-X-Y shoulder's singular pose, where flexion and rotation turn about
+  # one axis; there the optimum spins them against each other and its controls, played forward,
+  # throw the ball at 1.4 to 3.5 m/s, not 20 (measured, docs/benchmarks.md).
+  arm_least_abduction: 20.0
 
 # Each formulation declares its two steps (Section 2.2): step 1 tracks the reference motion,
 # step 2 predicts. Entries name terms of pitch_optimizer/core/terms.py; string values name a
@@ -198,9 +203,10 @@ formulations:
   # The muscles start in activation equilibrium (initial_activation): with a(0) free, its optimum
   # started them up to 0.73 active at no cost (measured, docs/benchmarks.md).
   # Not "maximize the ball speed": a reward for speed has no optimum inside the bounds here
-  # (measured: 535 m/s at 10 intervals, docs/benchmarks.md). Its optimum is no throw either: the
-  # ball gets its speed in the last interval, at the shoulder's singular pose (abduction 0) or by
-  # the forearm's pronation reserve (measured, docs/benchmarks.md): a solver benchmark only.
+  # (measured: 535 m/s at 10 intervals, docs/benchmarks.md). Its optimum is no pitch either: the
+  # forearm's pronation reserve flicks the ball to its speed in the last interval (measured,
+  # docs/benchmarks.md): a solver benchmark only. Below 50 intervals that flick is no motion of
+  # the model (played forward, the ball leaves at 2 to 10 m/s).
   throwing_arm:
     predictive:
       duration: [arm_duration, arm_duration]
@@ -209,6 +215,7 @@ formulations:
       constraints:
         - {term: ball_speed, target: arm_ball_speed, tolerance: ball_speed_tolerance}
         - initial_activation
+        - {term: coordinate_bound, coordinate: shoulder_abduction_r, lower: arm_least_abduction}
         - {term: inverse_dynamics, coordinates: &throwing_arm [shoulder_flexion_r, shoulder_abduction_r,
             shoulder_rotation_r, elbow_flexion_r, pro_sup_r, wrist_deviation_r, wrist_flexion_r]}
         - collocation
