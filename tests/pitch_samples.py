@@ -13,7 +13,8 @@ CONTACTS = ("lead_heel", "lead_toe", "rear_foot")
 
 
 def synthetic_trajectory(model, muscles, n: int = 40, duration: float = 0.45, run_id: str = "synthetic-case1",
-                         converged: bool = True) -> Trajectory:
+                         converged: bool = True, played_share: float = 0.98) -> Trajectory:
+    """``played_share``: its played_ball_speed over its release speed (nan: not played)."""
     t = np.linspace(0.0, duration, n)
     phase = np.sin(np.pi * t / duration)[:, None]
     rng = np.random.default_rng(7)
@@ -33,13 +34,15 @@ def synthetic_trajectory(model, muscles, n: int = 40, duration: float = 0.45, ru
     contact[landing, 1, 2] = 0.5 * contact[landing, 0, 2]
     contact[:, 2] = [50.0, -20.0, 700.0]
     ball = np.column_stack([np.linspace(-0.5, 1.5, n), np.linspace(-0.3, 0.1, n), np.linspace(1.6, 1.9, n)])
+    ball_velocity = np.gradient(ball, t, axis=0)
     return Trajectory.from_flat(
         run_id=run_id, converged=converged, solver_status="Solve_Succeeded" if converged else "Maximum_Iterations_Exceeded",
-        objective=1.5, iterations=42, wall_time=3.0, request_yaml="case_id: 1\n",
+        objective=1.5, iterations=42, wall_time=3.0, played_ball_speed=played_share * np.linalg.norm(ball_velocity[-1]),
+        request_yaml="case_id: 1\n",
         case_yaml="case_id: 1\ntarget_ball_speed: 41.6\n", pitcher=PitcherIdentity.of(model), coordinate_names=model.names,
         time=t, q=q, v=v, a=a, effort=actuators.torques(u), actuator_names=actuators.names, actuator_controls=u,
         muscle_names=muscles.names, excitations=act, activations=act, muscle_forces=forces,
-        contact_names=CONTACTS, contact_forces=contact, ball_position=ball, ball_velocity=np.gradient(ball, t, axis=0))
+        contact_names=CONTACTS, contact_forces=contact, ball_position=ball, ball_velocity=ball_velocity)
 
 
 def synthetic_analysis(model, muscles, **kwargs):

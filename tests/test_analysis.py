@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from pitch_analysis.core.analysis import ElbowSeries, analyse, in_process_elbow
+from pitch_analysis.core.analysis import NO_MOTION, ElbowSeries, analyse, in_process_elbow
 from pitch_analysis.core.pitch_measures import MEASURE_FRAMES, MEASURE_NAMES
 from pitch_analysis.core.settings import AnalysisSettings
 from pitch_model.core.trajectory import Trajectory, TrajectoryError
@@ -102,6 +102,21 @@ def test_a_record_without_ground_or_muscle_forces_says_so_instead_of_reporting_z
     assert all(r["peak_activation"] is None and r["progress_at_peak"] is None for r in summary["table_2"])
     json.dumps(summary, allow_nan=False)                                           # strict JSON: NaN as null
     assert no_forces.arm_acceleration_start == an.arm_acceleration_start          # the kinematics still give it
+
+
+def test_a_solution_its_own_controls_do_not_reproduce_is_marked(pitcher, muscles, sample):
+    tr, an = sample
+    assert an.is_motion is True and NO_MOTION not in an.headline()
+    release = an.ball_speed_release
+    for played, verdict in ((0.5 * release, False), (float("nan"), None),
+                            ((1 + 0.99 * an.motion_check_share) * release, True)):
+        other = analyse(dataclasses.replace(tr, played_ball_speed=played), in_process_elbow(pitcher, muscles),
+                        peaks(pitcher), pitcher.pitcher.reserve_coordinates)
+        assert other.is_motion is verdict
+        assert (NO_MOTION in other.headline()) is (verdict is False)
+        summary = other.summary()
+        assert summary["is_motion"] is verdict and (summary["played_ball_speed"] is None) is (verdict is None)
+        json.dumps(summary, allow_nan=False)
 
 
 def test_shoulder_external_rotation_range(sample):

@@ -3,8 +3,10 @@ import numpy as np
 import pytest
 
 from pitch_model.core.muscles import MuscleSet
+from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
+from pitch_optimizer.core.results import trajectory_record
 
 LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 120.0}
 
@@ -71,3 +73,11 @@ def test_the_cache_keys_on_everything_step_1_depends_on():
     for k in range(3):
         cache.put(str(k), k)
     assert cache.get("0") is None and cache.get("1") == 1 and cache.get("2") == 2
+
+
+def test_the_result_and_its_record_carry_the_forward_play_of_its_last_interval(pitcher, two_cases):
+    first = two_cases[0]
+    record = trajectory_record(pitcher, MuscleSet.build(pitcher), first, "played", "", "", PitcherIdentity.of(pitcher))
+    assert np.isfinite(first.played_ball_speed) and first.played_ball_speed > 0.0
+    assert record.played_ball_speed == first.played_ball_speed
+    assert record.ball_speed[-1] == pytest.approx(41.6, abs=1e-3)   # the release the play is judged against

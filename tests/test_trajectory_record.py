@@ -1,6 +1,7 @@
 """The trajectory record (pitch_model.core.trajectory): its message, solution file and
 recording mappings give back the same record; the pitcher identity; atomic writes."""
 import dataclasses
+import json
 import os
 
 import numpy as np
@@ -10,7 +11,7 @@ from pitch_model.core.files import write_atomically
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_data import default_data_file
 from pitch_model.core.pitcher_identity import PitcherIdentity, data_digest
-from pitch_model.core.trajectory import Trajectory, TrajectoryError
+from pitch_model.core.trajectory import NOT_PLAYED, Trajectory, TrajectoryError
 from pitch_samples import synthetic_trajectory, trajectory_message_of
 
 
@@ -32,6 +33,17 @@ def test_the_solution_file_gives_back_the_record_exactly(record, tmp_path):
     path = record.save(tmp_path / "solution.npz")
     assert_same(record, Trajectory.load(path))
     assert os.listdir(tmp_path) == ["solution.npz"]
+
+
+def test_a_solution_file_written_before_the_forward_play_reads_as_not_played(record, tmp_path):
+    path = record.save(tmp_path / "solution.npz")
+    with np.load(path) as npz:
+        arrays = dict(npz)
+    summary = json.loads(str(arrays.pop("summary")))
+    del summary["played_ball_speed"]
+    np.savez(path, summary=json.dumps(summary), **arrays)
+    assert np.isnan(Trajectory.load(path).played_ball_speed)
+    assert np.isnan(NOT_PLAYED)
 
 
 def test_the_message_gives_back_the_record_with_time_to_the_nanosecond(record):

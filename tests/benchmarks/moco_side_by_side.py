@@ -49,7 +49,7 @@ from pitch_model.core.opensim_export import export
 from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.collocation_error import record_error
-from pitch_optimizer.core.forward_play import played_forward
+from pitch_optimizer.core.forward_play import played_forward, played_release_speed
 from pitch_optimizer.core.node_model import node_function
 from pitch_optimizer.core.pipeline import solve_case
 from pitch_optimizer.core.problem import declare
@@ -170,9 +170,11 @@ def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathl
     result = Solver(tr, SolverOptions(max_iterations=MAX_ITERATIONS, tolerance=TOLERANCE, constraint_tolerance=TOLERANCE,
                                       max_wall_time=3600.0)).solve(tr, x0)
     wall = time.perf_counter() - start
+    solution = tr.unpack(result.x)
+    played = played_release_speed(model, tr.node, solution, free=free_coordinates(model, problem))
     record = trajectory_record(model, muscles, types.SimpleNamespace(
-        solution=tr.unpack(result.x), converged=result.converged, status=result.status, iterations=result.iterations,
-        wall_time=wall), "ours-arm", "", "", PitcherIdentity.of(model))
+        solution=solution, converged=result.converged, status=result.status, iterations=result.iterations,
+        wall_time=wall, played_ball_speed=played), "ours-arm", "", "", PitcherIdentity.of(model))
     ours = {"status": result.status, "iterations": result.iterations, "objective": result.objective, "wall_time": wall,
             "record": record, "free": free_coordinates(model, problem)}
     osim = export(out / "pitcher.osim", model, muscles, overwrite=True)

@@ -11,6 +11,13 @@ throw_progress_start: motion_start
 # [attias, Appendix F / Section 3.3, after Hicks et al. 2015, J Biomech Eng 137:020905].
 reserve_excursion_percent: 10.0
 
+# A solved pitch is no motion of the model where its last interval, played forward through the
+# model's continuous dynamics, throws the ball at a speed this share or more away from the
+# solution's own release speed (the record's played_ball_speed). Project choice: open loop, a
+# played motion drifts; measured 2026-12-23, Case 1 at 50 intervals 0.007 (41.3 against 41.6
+# m/s), at 20 intervals 0.64 (15.0 against 41.6 m/s; docs/formulation.md).
+motion_check_share: 0.1
+
 # Lead foot "in the air": its vertical ground reaction below the model's
 # ground_contact_threshold_bw (pitch_model's pitcher.yaml, contact), in the model's body weight
 # (pitcher.yaml, gravity); both shared with the optimizer's release condition.

@@ -10,6 +10,9 @@ string solver_status
 float64 objective
 uint32 iterations
 float64 wall_time            # s
+float64 played_ball_speed    # m/s: the ball at release when the last interval's controls are played
+                             # forward through the model's dynamics; far from ball_velocity's: no
+                             # motion of the model. NaN: not played (measured or imported motion)
 string request_yaml          # the SolveCase request that produced it, as YAML
 string case_yaml             # the resolved case solved (CaseSpec fields and reference), as YAML
 PitcherIdentity pitcher      # the pitcher it was solved for

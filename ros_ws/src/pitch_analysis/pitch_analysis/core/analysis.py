@@ -41,6 +41,8 @@ from .published_ranges import PublishedRanges, Verdict, band_count, band_verdict
 from .settings import LEAD_CONTACTS, AnalysisSettings
 from .units import BodyScale
 
+NO_MOTION = "NO MOTION OF THE MODEL"   # the verdict on a solution its own controls do not reproduce
+
 # The fields of pitch_interfaces/msg/UclLoad that carry PitchAnalysis attributes of the same name.
 UCL_LOAD_SERIES = ("time", "throw_progress", "shoulder_rotation_torque", "joint_compression", "articulation_moment",
                    "ucl_moment", "ucl_load")
@@ -124,9 +126,19 @@ class PitchAnalysis:
     lead_foot_contact_progress: float      # % at first lead-foot contact (nan: never, or no ground forces)
     ball_speed: np.ndarray                 # [n], m/s
     ball_speed_release: float              # m/s
+    played_ball_speed: float               # m/s, the record's: its last interval played forward (nan: not played)
+    motion_check_share: float              # of ball_speed_release (analysis.yaml)
     shoulder_external_rotation_range: float   # deg, max - min of shoulder_rotation_r
     measures: dict                         # name -> Measure: the real-pitch measures (pitch_measures)
     verdicts: dict                         # name -> Verdict against the published ranges
+
+    @property
+    def is_motion(self) -> bool | None:
+        """Is the solution a motion of the model: its last interval, played forward, throws the
+        ball within ``motion_check_share`` of its release speed? None: not played."""
+        if np.isnan(self.played_ball_speed):
+            return None
+        return abs(self.played_ball_speed - self.ball_speed_release) <= self.motion_check_share * self.ball_speed_release
 
     @property
     def lacks(self) -> tuple[str, ...]:
@@ -134,9 +146,12 @@ class PitchAnalysis:
         return tuple(note for needs, note in MISSING_FORCE_NOTES.items() if not getattr(self, needs))
 
     def headline(self) -> str:
-        """One line: the verdict (a non-converged solve is marked), peak UCL load, ball speed,
-        and what the record lacks."""
+        """One line: the verdict (a non-converged solve is marked, and one that is no motion of
+        the model), peak UCL load, ball speed, and what the record lacks."""
         verdict = "" if self.converged else f"NOT CONVERGED ({self.solver_status}): not a valid pitch; "
+        if self.is_motion is False:
+            verdict += (f"{NO_MOTION}: its last interval, played forward, throws the ball at "
+                        f"{self.played_ball_speed:.2f} m/s; ")
         lacks = "".join(f"; {note}" for note in self.lacks)
         return (f"{verdict}peak UCL load {self.peak_ucl_load:.1f} N m at {self.peak_ucl_progress:.0f} % "
                 f"of the throw, ball {self.ball_speed_release:.2f} m/s{lacks}")
@@ -148,6 +163,7 @@ class PitchAnalysis:
             "peak_ucl_load": self.peak_ucl_load, "peak_ucl_progress": self.peak_ucl_progress,
             "peak_joint_compression": self.peak_joint_compression, "d_art": self.d_art,
             "ball_speed_release": self.ball_speed_release, "motion_duration": float(self.time[-1] - self.time[0]),
+            "played_ball_speed": _json_float(self.played_ball_speed), "is_motion": self.is_motion,
             "has_ground_forces": self.has_ground_forces, "has_muscle_forces": self.has_muscle_forces,
             "lead_foot_air_share": _json_float(self.lead_foot_air_share),
             "lead_foot_contact_progress": _json_float(self.lead_foot_contact_progress),
@@ -243,6 +259,7 @@ def analyse(trajectory: Trajectory, elbow: ElbowSource, peak_torques: dict, rese
         has_ground_forces=tr.has_ground_forces, has_muscle_forces=tr.has_muscle_forces,
         lead_foot_air_share=air_share, lead_foot_contact_progress=contact_progress,
         ball_speed=ball_speed, ball_speed_release=float(ball_speed[-1]),
+        played_ball_speed=tr.played_ball_speed, motion_check_share=settings.motion_check_share,
         shoulder_external_rotation_range=float(rotation.max() - rotation.min()),
         measures=pitch, verdicts=band_verdicts(pitch, ranges, BodyScale.of(tr.pitcher, weight)),
     )

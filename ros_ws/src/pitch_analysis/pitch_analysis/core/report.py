@@ -20,7 +20,7 @@ import pathlib
 
 from pitch_model.core.files import write_text_atomically
 
-from .analysis import MISSING_FORCE_NOTES
+from .analysis import MISSING_FORCE_NOTES, NO_MOTION
 from .figures import FIGURES, NOT_CONVERGED
 from .published_ranges import IN_BAND, KEY_MEASURES, NO_SOURCE, NOT_COMPUTED
 from .settings import AnalysisSettings
@@ -135,6 +135,11 @@ def _solver(summary: dict) -> list[str]:
     lines = [] if solver["converged"] else [
         f"**WARNING: {NOT_CONVERGED} (solver status {solver['status']}): not a valid pitch; "
         "the numbers below describe the last iterate.**", ""]
+    analysis = summary["analysis"]
+    if analysis["is_motion"] is False:
+        lines += [f"**WARNING: {NO_MOTION}: its last interval, played forward through the model's dynamics, "
+                  f"throws the ball at {analysis['played_ball_speed']:.2f} m/s, not "
+                  f"{analysis['ball_speed_release']:.2f}.**", ""]
     pitcher = summary["pitcher"]
     case = ", ".join(f"{k}: {v}" for k, v in summary["case"].items() if k != "constants")
     return lines + [f"- Request: {request}", f"- Case solved: {case}",

@@ -57,7 +57,7 @@ from rerun.error_utils import RerunWarning, catch_and_log_exceptions  # noqa: E4
 from pitch_model.core.dynamics import forward_kinematics
 from pitch_model.core.files import replacing
 
-from .analysis import PitchAnalysis
+from .analysis import NO_MOTION, PitchAnalysis
 from pitch_model.core.trajectory import Trajectory
 
 APPLICATION_ID = "pitch_sim"
@@ -278,15 +278,19 @@ def blueprint(model, analysis: PitchAnalysis) -> rrb.Blueprint:
 
 
 def status_markdown(trajectory: Trajectory, analysis: PitchAnalysis) -> str:
-    """The status document: NOT_CONVERGED first when so, the solver and the headline numbers."""
+    """The status document: NOT_CONVERGED and NO_MOTION first when so, the solver and the headline
+    numbers."""
     lines = [f"# {NOT_CONVERGED}", ""] if not trajectory.converged else []
+    if analysis.is_motion is False:
+        lines += [f"# {NO_MOTION}", ""]
     lines += [
         f"## Pitch {trajectory.run_id}", "",
         f"- solver: {trajectory.solver_status}, {trajectory.iterations} iterations, "
         f"objective {trajectory.objective:.6g}",
         f"- peak UCL load: {analysis.peak_ucl_load:.1f} N m at {analysis.peak_ucl_progress:.1f} % of the throw",
         f"- peak joint compression F_JC: {analysis.peak_joint_compression:.0f} N",
-        f"- ball speed at release: {analysis.ball_speed_release:.1f} m/s",
+        f"- ball speed at release: {analysis.ball_speed_release:.1f} m/s; its last interval played forward: "
+        f"{analysis.played_ball_speed:.1f} m/s",
         "",
         "Timelines: `sim_time` (s from the start of the motion); `throw_progress` in 0.01 % "
         "(0 = start, 10000 = ball release). Ground reaction arrows: 1 m per body weight.",

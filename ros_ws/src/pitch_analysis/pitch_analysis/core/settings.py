@@ -17,6 +17,7 @@ class AnalysisSettings:
     weight) and the lead foot's contact-sphere radii (m)."""
 
     reserve_excursion_percent: float
+    motion_check_share: float            # of the release ball speed
     ground_contact_threshold_bw: float
     foot_plant_contact_height: float     # m
     lead_sphere_radii: dict              # LEAD_CONTACTS name -> radius (m)
@@ -31,6 +32,7 @@ class AnalysisSettings:
         if data["throw_progress_start"] != "motion_start":
             raise ValueError(f"throw_progress_start {data['throw_progress_start']!r}: only motion_start is defined")
         contact = (model.pitcher if model is not None else scale_pitcher(load_spec())).contact
-        return cls(float(data["reserve_excursion_percent"]), float(contact["ground_contact_threshold_bw"]),
+        return cls(float(data["reserve_excursion_percent"]), float(data["motion_check_share"]),
+                   float(contact["ground_contact_threshold_bw"]),
                    float(data["foot_plant_contact_height"]),
                    {name: float(contact[f"{name}_radius"]) for name in LEAD_CONTACTS})

@@ -18,7 +18,9 @@ from .pitcher_identity import PitcherIdentity
 
 WORLD = "world"         # REP 103: Z up, +X toward home plate
 NAMES = ("coordinate_names", "actuator_names", "muscle_names", "contact_names")
-SCALARS = ("run_id", "converged", "solver_status", "objective", "iterations", "wall_time", "request_yaml", "case_yaml")
+SCALARS = ("run_id", "converged", "solver_status", "objective", "iterations", "wall_time", "played_ball_speed",
+           "request_yaml", "case_yaml")
+NOT_PLAYED = float("nan")   # played_ball_speed of a motion not played forward (measured, imported, older)
 _POINT_FIELDS = {"q": "positions", "v": "velocities", "a": "accelerations", "effort": "effort"}
 
 
@@ -34,6 +36,7 @@ class Trajectory:
     objective: float
     iterations: int
     wall_time: float                # s
+    played_ball_speed: float        # m/s: the ball at release, the last interval played forward; NaN: not played
     request_yaml: str               # the SolveCase request, as YAML
     case_yaml: str                  # the resolved case solved (CaseSpec and reference), as YAML
     pitcher: PitcherIdentity
@@ -103,9 +106,11 @@ class Trajectory:
         pitcher = fields["pitcher"]
         if not isinstance(pitcher, PitcherIdentity):
             pitcher = PitcherIdentity.from_fields(pitcher)
-        scalars = {k: fields[k] for k in SCALARS}
+        scalars = {k: fields[k] for k in SCALARS if k != "played_ball_speed"}
+        scalars["played_ball_speed"] = fields.get("played_ball_speed", NOT_PLAYED)
         scalars.update(converged=bool(scalars["converged"]), objective=float(scalars["objective"]),
-                       iterations=int(scalars["iterations"]), wall_time=float(scalars["wall_time"]))
+                       iterations=int(scalars["iterations"]), wall_time=float(scalars["wall_time"]),
+                       played_ball_speed=float(scalars["played_ball_speed"]))
         return cls(**scalars, pitcher=pitcher, **names, **arrays)
 
     # --- the PitchTrajectory message ------------------------------------------------------
@@ -126,7 +131,9 @@ class Trajectory:
         if not hasattr(msg, "pitcher"):
             raise TrajectoryError("the trajectory carries no pitcher identity (a message of an older PitchTrajectory)")
         flat = {k: getattr(msg, k) for k in (*SCALARS, *NAMES[1:], "actuator_controls", "excitations", "activations",
-                                             "muscle_forces", "contact_forces", "ball_position", "ball_velocity", "pitcher")}
+                                             "muscle_forces", "contact_forces", "ball_position", "ball_velocity", "pitcher")
+                if k != "played_ball_speed"}
+        flat["played_ball_speed"] = getattr(msg, "played_ball_speed", NOT_PLAYED)   # absent before 2026-12-24
         return cls.from_flat(**flat, **per_point, coordinate_names=msg.joints.joint_names,
                              time=[p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec for p in points])
 

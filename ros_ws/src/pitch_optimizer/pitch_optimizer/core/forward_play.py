@@ -9,6 +9,8 @@ such a motion goes elsewhere. Open loop, any motion drifts in time: compare over
 """
 from __future__ import annotations
 
+import types
+
 import casadi as ca
 import numpy as np
 
@@ -66,3 +68,12 @@ def played_forward(model, node: ca.Function, record, start: int = 0, free=None, 
     q, v = (np.array(x) for x in zip(*states))
     _, _, ball = forward_kinematics(model, model.create_data(), q, ["ball"], v)
     return q, np.linalg.norm(ball[:, 0], axis=1)
+
+
+def played_release_speed(model, node: ca.Function, solution: dict, free=None) -> float:
+    """m/s: the ball speed at release of a ``Transcription.unpack`` result cut at release, its
+    last interval played forward from the point before (``free``: as :func:`played_forward`)."""
+    record = types.SimpleNamespace(time=solution["time"], q=solution["q"], v=solution["v"],
+                                   actuator_controls=solution["u"], excitations=solution["e"],
+                                   activations=solution["act"], contact_forces=solution["lam"][:, None, :])
+    return float(played_forward(model, node, record, start=len(record.time) - 2, free=free)[1][-1])

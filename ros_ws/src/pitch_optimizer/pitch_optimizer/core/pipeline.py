@@ -18,6 +18,7 @@ parameters.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import time
 
 import numpy as np
@@ -27,6 +28,7 @@ from pitch_model.core.muscles import MuscleSet
 
 from .cache import LruCache
 from .cases import CaseSpec
+from .forward_play import played_release_speed
 from .reference import default_reference
 from .reference_motion import ReferenceMotion
 from .solver import SolveResult, Solver, SolverOptions
@@ -45,6 +47,13 @@ class CaseResult:
     status: str
     wall_time: float                   # s, both steps (step 2 only if step 1 was reused)
     tracking_reused: bool = False      # step 1 came from a TrackingCache: not solved again
+
+    @functools.cached_property
+    def played_ball_speed(self) -> float:
+        """m/s: the ball speed at release when the solution's last interval is played forward
+        through the model's continuous dynamics (core.forward_play); far from the solution's own,
+        the optimum is no motion of the model."""
+        return played_release_speed(self.transcription.model, self.transcription.node, self.solution)
 
     @property
     def iterations(self) -> int:

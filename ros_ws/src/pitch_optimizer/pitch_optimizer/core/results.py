@@ -43,7 +43,8 @@ def trajectory_record(model: PitcherModel, muscles: MuscleSet, result, run_id: s
     contacts = np.concatenate([sol["contact"].reshape(M, 2, 3), sol["lam"][:, None, :]], axis=1)
     return Trajectory.from_flat(
         run_id=run_id, converged=result.converged, solver_status=result.status, objective=float(sol["objective"]),
-        iterations=result.iterations, wall_time=result.wall_time, request_yaml=request_yaml, case_yaml=case,
+        iterations=result.iterations, wall_time=result.wall_time, played_ball_speed=result.played_ball_speed,
+        request_yaml=request_yaml, case_yaml=case,
         pitcher=pitcher, coordinate_names=model.names, time=sol["time"], q=sol["q"], v=sol["v"], a=sol["a"],
         effort=actuators.torques(sol["u"]), actuator_names=actuators.names, actuator_controls=sol["u"],
         muscle_names=muscles.names, excitations=sol["e"], activations=sol["act"], muscle_forces=sol["tendon"],

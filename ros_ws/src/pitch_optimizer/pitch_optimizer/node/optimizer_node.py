@@ -221,6 +221,7 @@ class PitchOptimizerNode(Node):
         response.wall_time = record.wall_time
         verdict = "converged" if result.converged else "NOT converged: not a valid pitch"
         response.message = f"{verdict} ({result.status}); ball {response.achieved_ball_speed:.2f} m/s in {response.motion_duration:.3f} s"
+        response.message += f"; its last interval played forward: ball {record.played_ball_speed:.2f} m/s"
         if result.tracking_reused:
             response.message += "; step 1 (tracking) reused from an earlier solve on this mesh"
         self.get_logger().info(f"{run_id}: {response.message}")
