@@ -7,7 +7,7 @@ import pytest
 
 from conftest import smooth_arm_motion
 from pitch_model.core.dynamics import forward_kinematics
-from pitch_optimizer.core.forward_play import played_forward
+from pitch_optimizer.core.forward_play import played_forward, played_release_speed
 from pitch_optimizer.core.node_model import node_function
 
 
@@ -37,3 +37,12 @@ def test_a_later_start_plays_the_rest(pitcher, pitcher_muscles):
     assert played.shape == (6, pitcher.nq) and speed.shape == (6,)
     np.testing.assert_allclose(played[0], q[15], atol=1e-12)
     assert np.abs(played - q[15:]).max() < np.radians(2.0)
+
+
+def test_a_played_motion_that_diverges_is_no_motion(pitcher, pitcher_muscles):
+    node = node_function(pitcher, pitcher_muscles)
+    t, q, v, _, u, e, act, lam = smooth_arm_motion(pitcher, pitcher_muscles, node, 10, amplitude=0.2)
+    solution = {"time": t, "q": q, "v": v, "u": 1e12 * u, "e": e, "act": act, "lam": lam}
+    assert played_release_speed(pitcher, node, solution, free=pitcher.pitcher.reserve_coordinates) == float("inf")
+    solution["u"] = u
+    assert np.isfinite(played_release_speed(pitcher, node, solution, free=pitcher.pitcher.reserve_coordinates))

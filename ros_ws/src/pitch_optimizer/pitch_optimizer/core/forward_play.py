@@ -72,8 +72,14 @@ def played_forward(model, node: ca.Function, record, start: int = 0, free=None, 
 
 def played_release_speed(model, node: ca.Function, solution: dict, free=None) -> float:
     """m/s: the ball speed at release of a ``Transcription.unpack`` result cut at release, its
-    last interval played forward from the point before (``free``: as :func:`played_forward`)."""
+    last interval played forward from the point before (``free``: as :func:`played_forward`);
+    inf where the played motion diverges (no motion of the model either)."""
     record = types.SimpleNamespace(time=solution["time"], q=solution["q"], v=solution["v"],
                                    actuator_controls=solution["u"], excitations=solution["e"],
                                    activations=solution["act"], contact_forces=solution["lam"][:, None, :])
-    return float(played_forward(model, node, record, start=len(record.time) - 2, free=free)[1][-1])
+    try:
+        with np.errstate(all="ignore"):
+            speed = float(played_forward(model, node, record, start=len(record.time) - 2, free=free)[1][-1])
+    except np.linalg.LinAlgError:
+        return float("inf")
+    return speed if np.isfinite(speed) else float("inf")
