@@ -2,7 +2,7 @@
 one run.
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/moco_side_by_side.py [--problems arm
-case1] [--arm-mesh 50] [--case-mesh 50] [--moco-cap 3600] [--verify-cap 300] [--verbose] [--output DIR]`.
+case1] [--arm-mesh 50] [--arm-tolerance 1e-4] [--case-mesh 50] [--moco-cap 3600] [--verify-cap 300] [--verbose] [--output DIR]`.
 
 - ``arm``: cases.yaml's ``throwing_arm``, then Moco again from our optimum (do the optima agree?). The 7 right-arm coordinates move, with their reserve
   actuators and the 15 muscles; every other joint is held at the initial pose (a weld in
@@ -162,12 +162,13 @@ def check(name: str, label: str, model, muscles, record, free) -> None:
     print(line, flush=True)
 
 
-def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathlib.Path, log) -> None:
+def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathlib.Path, log,
+            tolerance: float = TOLERANCE) -> None:
     problem = arm_problem(model, mesh)
     start = time.perf_counter()
     tr = Transcription(model, muscles, problem, mesh)
     x0 = tr.static_guess(problem.duration[0])
-    result = Solver(tr, SolverOptions(max_iterations=MAX_ITERATIONS, tolerance=TOLERANCE, constraint_tolerance=TOLERANCE,
+    result = Solver(tr, SolverOptions(max_iterations=MAX_ITERATIONS, tolerance=tolerance, constraint_tolerance=tolerance,
                                       max_wall_time=3600.0)).solve(tr, x0)
     wall = time.perf_counter() - start
     solution = tr.unpack(result.x)
@@ -178,12 +179,12 @@ def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathl
     ours = {"status": result.status, "iterations": result.iterations, "objective": result.objective, "wall_time": wall,
             "record": record, "free": free_coordinates(model, problem)}
     osim = export(out / "pitcher.osim", model, muscles, overwrite=True)
-    moco = solve_moco(arm_request(model, muscles, problem, tr, x0, osim, out, TOLERANCE, MAX_ITERATIONS), cap, log)
+    moco = solve_moco(arm_request(model, muscles, problem, tr, x0, osim, out, tolerance, MAX_ITERATIONS), cap, log)
     compare("arm", model, muscles, ours, moco_row(moco, "throwing_arm"), welded=True)
     # The same problem for Moco from our optimum: are the optima the same? (not a timing)
     again = out / "from_ours"
     again.mkdir(exist_ok=True)
-    moco = solve_moco(arm_request(model, muscles, problem, tr, result.x, osim, again, TOLERANCE, MAX_ITERATIONS),
+    moco = solve_moco(arm_request(model, muscles, problem, tr, result.x, osim, again, tolerance, MAX_ITERATIONS),
                       verify_cap, log)
     compare("arm, Moco from our optimum", model, muscles, ours, moco_row(moco, "throwing_arm"), welded=True)
 
@@ -206,6 +207,8 @@ def main(argv=None) -> int:
     parser.add_argument("--problems", nargs="+", choices=("arm", "case1"), default=["arm", "case1"])
     parser.add_argument("--arm-mesh", type=int, default=50,
                         help="mesh intervals of the arm problem (both solvers; below 50 its optimum is no motion of the model)")
+    parser.add_argument("--arm-tolerance", type=float, default=TOLERANCE,
+                        help="IPOPT's tol and constr_viol_tol on the arm, both solvers (ours settles within 1 %% from 1e-6)")
     parser.add_argument("--case-mesh", type=int, default=50, help="mesh intervals of Case 1 (both; the node's default)")
     parser.add_argument("--moco-cap", type=float, default=3600.0, help="s per problem: Moco is stopped there")
     parser.add_argument("--verify-cap", type=float, default=300.0, help="s: Moco from our arm optimum is stopped there")
@@ -222,7 +225,8 @@ def main(argv=None) -> int:
         for stale in directory.glob("moco_*.sto"):
             stale.unlink()
         if name == "arm":
-            run_arm(model, muscles, options.arm_mesh, options.moco_cap, options.verify_cap, directory, log)
+            run_arm(model, muscles, options.arm_mesh, options.moco_cap, options.verify_cap, directory, log,
+                    options.arm_tolerance)
         else:
             run_case1(model, muscles, options.case_mesh, options.moco_cap, directory, log)
     return 0
