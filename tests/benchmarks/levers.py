@@ -17,7 +17,7 @@ chatter (the largest share of mesh points at which a control's step changes sign
 interval, the RMS distance of the motion to the reference (deg, joint angles, time normalized) and
 the collocation error (pitch_optimizer core.collocation_error: the dynamics residual between mesh
 points, as a share of peak torque) and the ball speed that the last interval's controls make when
-played forward from the point before release (pitch_optimizer core.forward_play).
+played forward from the point before release (the record's ``played_ball_speed``).
 """
 from __future__ import annotations
 
@@ -38,7 +38,6 @@ from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.collocation_error import record_error
-from pitch_optimizer.core.forward_play import played_forward
 from pitch_optimizer.core.pipeline import solve_case
 from pitch_optimizer.core.reference import default_reference
 from pitch_optimizer.core.reference_motion import TRANSLATIONS
@@ -121,12 +120,10 @@ def main(argv=None):
           f"at {analysis.peak_ucl_progress:.0f} %")
     for name, value in targets(model, record, reference).items():
         print(f"  {name:38s} {value:9.3f}")
-    node = result.transcription.node
-    error = record_error(node, record, model.names)
+    error = record_error(result.transcription.node, record, model.names)
     print(f"  collocation error: {error.peak:.2f} of peak torque ({error.coordinate}, interval {error.interval + 1} "
           f"of {args.mesh}); {error.release_interval:.2f} in the last interval")
-    _, played = played_forward(model, node, record, start=len(record.time) - 2)
-    print(f"  played forward over the last interval, the ball leaves at {played[-1]:.2f} m/s "
+    print(f"  played forward over the last interval, the ball leaves at {record.played_ball_speed:.2f} m/s "
           f"(the solution: {np.linalg.norm(record.ball_velocity[-1]):.2f})")
     return 0 if result.converged else 1
 
