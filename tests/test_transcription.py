@@ -68,6 +68,17 @@ def test_solution_satisfies_dynamics_and_rear_foot_constraint_by_pinocchio(held_
     assert np.abs(foot_vel[:, 0]).max() < 1e-6
 
 
+def test_a_refined_guess_keeps_the_coarse_points_and_interpolates_between(held_still, pitcher):
+    tr, _, coarse, muscles, _ = held_still
+    fine = Transcription(pitcher, muscles, tr.problem, 12)
+    guess = fine.unpack(fine.refined(coarse))
+    assert guess["tf"] == coarse["tf"]
+    for name in ("q", "v", "u", "act", "lam"):
+        assert np.allclose(guess[name][::2], coarse[name], atol=1e-12)
+        assert np.allclose(guess[name][1::2], (coarse[name][:-1] + coarse[name][1:]) / 2, atol=1e-12)
+    assert not guess["gamma"][-1].any()
+
+
 def test_every_iteration_is_reported(held_still):
     _, result, _, _, reports = held_still
     assert [r.iteration for r in reports] == list(range(result.iterations + 1))

@@ -2,7 +2,8 @@
 one run.
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/moco_side_by_side.py [--problems arm
-case1] [--arm-mesh 50] [--arm-tolerance 1e-4] [--case-mesh 50] [--moco-cap 3600] [--verify-cap 300] [--verbose] [--output DIR]`.
+case1] [--arm-mesh 50] [--arm-tolerance 1e-4] [--case-mesh 50] [--moco-cap 3600] [--verify-cap 300]
+[--arm-guess-mesh 25] [--verbose] [--output DIR]`.
 
 - ``arm``: cases.yaml's ``throwing_arm``, then Moco again from our optimum (do the optima agree?). The 7 right-arm coordinates move, with their reserve
   actuators and the 15 muscles; every other joint is held at the initial pose (a weld in
@@ -13,7 +14,8 @@ case1] [--arm-mesh 50] [--arm-tolerance 1e-4] [--case-mesh 50] [--moco-cap 3600]
 
 The model is our pitcher exported by ``export_opensim``. Both solvers use trapezoidal collocation
 on the same mesh, implicit multibody dynamics, the same tolerances and the same initial guess
-(ours). Moco keeps its default derivative settings: finite differences, limited-memory Hessian,
+(ours: the arm held still, or with ``--arm-guess-mesh K`` our arm optimum on K intervals refined
+onto the mesh, the warm start of mesh refinement). Moco keeps its default derivative settings: finite differences, limited-memory Hessian,
 all cores. Ours keeps its: exact derivatives, compiled, one BLAS thread. Moco runs in its own
 process (moco_solve.py), stopped at ``--moco-cap`` s per problem; ``--verbose`` prints its IPOPT
 iterations as they come.
@@ -162,15 +164,34 @@ def check(name: str, label: str, model, muscles, record, free) -> None:
     print(line, flush=True)
 
 
+def arm_guess(model, muscles, tr: Transcription, guess_mesh: int, tolerance: float) -> np.ndarray:
+    """The common guess: the arm held still, or (``guess_mesh`` > 0) our optimum on that coarser
+    mesh refined onto ``tr``'s (its wall time is printed, and in neither solver's)."""
+    if not guess_mesh:
+        return tr.static_guess(tr.problem.duration[0])
+    start = time.perf_counter()
+    coarse = Transcription(model, muscles, arm_problem(model, guess_mesh), guess_mesh)
+    result = solve_ours(coarse, coarse.static_guess(coarse.problem.duration[0]), tolerance)
+    print(f"arm: the common guess: ours at {guess_mesh} intervals from the arm held still, {time.perf_counter() - start:.1f} s, "
+          f"{result.iterations} iterations, {result.status}, refined onto {tr.N} intervals", flush=True)
+    return tr.refined(coarse.unpack(result.x))
+
+
+def solve_ours(tr: Transcription, x0: np.ndarray, tolerance: float):
+    return Solver(tr, SolverOptions(max_iterations=MAX_ITERATIONS, tolerance=tolerance, constraint_tolerance=tolerance,
+                                    max_wall_time=3600.0)).solve(tr, x0)
+
+
 def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathlib.Path, log,
-            tolerance: float = TOLERANCE) -> None:
+            tolerance: float = TOLERANCE, guess_mesh: int = 0) -> None:
     problem = arm_problem(model, mesh)
+    x0 = arm_guess(model, muscles, Transcription(model, muscles, problem, mesh), guess_mesh, tolerance)
     start = time.perf_counter()
     tr = Transcription(model, muscles, problem, mesh)
-    x0 = tr.static_guess(problem.duration[0])
-    result = Solver(tr, SolverOptions(max_iterations=MAX_ITERATIONS, tolerance=tolerance, constraint_tolerance=tolerance,
-                                      max_wall_time=3600.0)).solve(tr, x0)
+    result = solve_ours(tr, x0, tolerance)
     wall = time.perf_counter() - start
+    print(f"arm: ours from the common guess: {wall:.1f} s, {result.iterations} iterations, {result.status}, "
+          f"objective {result.objective:.6g}; Moco's turn", flush=True)
     solution = tr.unpack(result.x)
     played = played_release_speed(model, tr.node, solution, free=free_coordinates(model, problem))
     record = trajectory_record(model, muscles, types.SimpleNamespace(
@@ -181,6 +202,8 @@ def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathl
     osim = export(out / "pitcher.osim", model, muscles, overwrite=True)
     moco = solve_moco(arm_request(model, muscles, problem, tr, x0, osim, out, tolerance, MAX_ITERATIONS), cap, log)
     compare("arm", model, muscles, ours, moco_row(moco, "throwing_arm"), welded=True)
+    if not verify_cap:
+        return
     # The same problem for Moco from our optimum: are the optima the same? (not a timing)
     again = out / "from_ours"
     again.mkdir(exist_ok=True)
@@ -211,7 +234,10 @@ def main(argv=None) -> int:
                         help="IPOPT's tol and constr_viol_tol on the arm, both solvers (ours settles within 1 %% from 1e-6)")
     parser.add_argument("--case-mesh", type=int, default=50, help="mesh intervals of Case 1 (both; the node's default)")
     parser.add_argument("--moco-cap", type=float, default=3600.0, help="s per problem: Moco is stopped there")
-    parser.add_argument("--verify-cap", type=float, default=300.0, help="s: Moco from our arm optimum is stopped there")
+    parser.add_argument("--verify-cap", type=float, default=300.0,
+                        help="s: Moco from our arm optimum is stopped there (0: not run)")
+    parser.add_argument("--arm-guess-mesh", type=int, default=0,
+                        help="the arm's common guess: our optimum on this coarser mesh, refined (default 0: held still)")
     parser.add_argument("--verbose", action="store_true", help="print Moco's IPOPT iterations as they come")
     parser.add_argument("--output", type=pathlib.Path, help="directory for the .osim and Moco's solutions (default: a temporary one)")
     options = parser.parse_args(argv)
@@ -226,7 +252,7 @@ def main(argv=None) -> int:
             stale.unlink()
         if name == "arm":
             run_arm(model, muscles, options.arm_mesh, options.moco_cap, options.verify_cap, directory, log,
-                    options.arm_tolerance)
+                    options.arm_tolerance, options.arm_guess_mesh)
         else:
             run_case1(model, muscles, options.case_mesh, options.moco_cap, directory, log)
     return 0

@@ -145,6 +145,16 @@ class Transcription:
             values[name] = np.vstack([solution[name], np.tile(held, (extra, 1))]).T
         return self.pack(solution["tf"], values)
 
+    def refined(self, solution: dict) -> np.ndarray:
+        """A guess from an :meth:`unpack` result of the same problem on another mesh: every block
+        linearly interpolated over normalized time (mesh refinement's warm start)."""
+        coarse = np.linspace(0.0, 1.0, len(solution["q"]))
+        fine = np.linspace(0.0, 1.0, self.M)
+        values = {name: np.array([np.interp(fine, coarse, row) for row in np.asarray(solution[name]).T])
+                  for name, _, _ in BLOCKS}
+        values["gamma"][:, -1] = 0.0        # the unused last column, whatever the other mesh's
+        return self.pack(solution["tf"], values)
+
     def pack(self, tf: float, values: dict) -> np.ndarray:
         """NLP vector from the duration and physical ``values`` ({block: [rows, M]})."""
         x = np.empty(self.x.shape[0])
