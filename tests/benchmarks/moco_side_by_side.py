@@ -185,9 +185,11 @@ def solve_ours(tr: Transcription, x0: np.ndarray, tolerance: float):
 def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathlib.Path, log,
             tolerance: float = TOLERANCE, guess_mesh: int = 0) -> None:
     problem = arm_problem(model, mesh)
-    x0 = arm_guess(model, muscles, Transcription(model, muscles, problem, mesh), guess_mesh, tolerance)
     start = time.perf_counter()
     tr = Transcription(model, muscles, problem, mesh)
+    set_up = time.perf_counter() - start
+    x0 = arm_guess(model, muscles, tr, guess_mesh, tolerance)
+    start = time.perf_counter() - set_up     # our wall time: the set-up and the solve, not the guess
     result = solve_ours(tr, x0, tolerance)
     wall = time.perf_counter() - start
     print(f"arm: ours from the common guess: {wall:.1f} s, {result.iterations} iterations, {result.status}, "

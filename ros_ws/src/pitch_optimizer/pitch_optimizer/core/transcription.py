@@ -152,7 +152,6 @@ class Transcription:
         fine = np.linspace(0.0, 1.0, self.M)
         values = {name: np.array([np.interp(fine, coarse, row) for row in np.asarray(solution[name]).T])
                   for name, _, _ in BLOCKS}
-        values["gamma"][:, -1] = 0.0        # the unused last column, whatever the other mesh's
         return self.pack(solution["tf"], values)
 
     def pack(self, tf: float, values: dict) -> np.ndarray:
