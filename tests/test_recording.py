@@ -435,14 +435,18 @@ def test_replay_command_plays_and_exits(bag, pitch):
     assert loads[0].peak_ucl_load == analysis.peak_ucl_load
 
 
-def test_replay_command_stops_cleanly_on_ctrl_c(bag):
+@pytest.mark.parametrize("presses", [1, 2])
+def test_replay_command_stops_cleanly_on_ctrl_c(bag, presses):
+    """Ctrl-C once, or twice in quick succession (the second lands in the clean-up)."""
     graph = RosGraph()
     samples = []
     try:
         graph.client.create_subscription(UclSample, "/pitch/ucl_sample", samples.append, ALL_SAMPLES)
         process = replay_command(bag, "--rate", "0.01", "--wait-subscribers", "1")   # 45 s at this rate
         assert wait_for(lambda: len(samples) >= 1, timeout=20)
-        process.send_signal(signal.SIGINT)
+        for press in range(presses):
+            time.sleep(0.02 * press)
+            process.send_signal(signal.SIGINT)
         output, _ = process.communicate(timeout=5)
     finally:
         graph.close()

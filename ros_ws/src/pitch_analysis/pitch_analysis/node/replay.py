@@ -110,10 +110,11 @@ def _sleep_until(due: float, context) -> bool:
     return context.ok()
 
 
-def _publish(publisher, data: bytes, context) -> bool:
-    """Publish raw CDR; False if the context was shut down meanwhile."""
+def _unless_shut_down(context, action, *args) -> bool:
+    """Run ``action(*args)`` (a publish, a wait for acknowledgements); False if it failed because
+    ``context`` was shut down meanwhile (Ctrl-C)."""
     try:
-        publisher.publish(data)
+        action(*args)
     except Exception:
         if context.ok():
             raise
@@ -135,12 +136,12 @@ def replay(node: Node, path, rate: float = 1.0, fast: bool = False, wait_subscri
             first_log, start = record.log_time_ns, time.monotonic()
         elif not fast and not _sleep_until(start + 1e-9 * (record.log_time_ns - first_log) / rate, node.context):
             break
-        if not _publish(publishers[record.topic], record.cdr, node.context):
+        if not _unless_shut_down(node.context, publishers[record.topic].publish, record.cdr):
             break
         count, last = count + 1, time.monotonic()
     for publisher in publishers.values():
-        if node.context.ok():
-            publisher.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT))
+        if not _unless_shut_down(node.context, publisher.wait_for_all_acked, Duration(seconds=ACK_TIMEOUT)):
+            break
     return ReplayResult(count, last - start)
 
 

@@ -2,6 +2,8 @@
 
 - :data:`LATCHED`: the QoS of the topics a late subscriber must still receive (the last message kept).
 - :func:`spin`: a node's entry point (init, spin until Ctrl-C or shutdown, clean up).
+  Clean-up waits for rclpy's signal thread, ignores further stop signals and ends by
+  SIGALRM if it hangs for :data:`CLEAN_UP_DEADLINE` s; docs/decisions.md says why.
 - :func:`client_node`: the init / client node / background spin / shutdown sequence of the clients.
 - :func:`call_and_wait`, :func:`call`: a blocking service call from a node another thread spins.
 - :func:`as_float64`: a numpy array as a ``float64[]`` message field.
@@ -12,11 +14,14 @@ from __future__ import annotations
 
 import array
 import contextlib
+import faulthandler
 import importlib
 import os
 import pathlib
+import signal
 import sys
 import threading
+import time
 
 import numpy as np
 import rclpy
@@ -26,6 +31,10 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)   # the ones rclpy's handlers shut ROS down on
+SPIN_POLL = 0.1            # s between a node's main-thread checks of its context while spinning
+SIGNAL_SHUTDOWN_WAIT = 1.0  # s at most for rclpy's signal thread to shut the context down after Ctrl-C
+CLEAN_UP_DEADLINE = 10     # s for a node's clean-up before SIGALRM ends it (ros2 launch: SIGKILL 10 s after SIGINT)
 
 
 def as_float64(values: np.ndarray) -> array.array:
@@ -48,21 +57,48 @@ def check_ament_prefix() -> None:
             "scripts/setup_env.sh (not only the venv and ros_ws/install/setup.bash).")
 
 
+def _set_stop_handlers(handler) -> dict:
+    """Set ``handler`` for the stop signals; return the earlier ones."""
+    return {number: signal.signal(number, handler) for number in STOP_SIGNALS}
+
+
+def _await_signal_shutdown(context) -> None:
+    """After a KeyboardInterrupt: wait (at most SIGNAL_SHUTDOWN_WAIT s) until rclpy's signal
+    thread has shut ``context`` down. It triggers every executor's guard conditions first, and
+    destroying them meanwhile (the clean-up does) is a use after free."""
+    end = time.monotonic() + SIGNAL_SHUTDOWN_WAIT
+    while context.ok() and time.monotonic() < end:
+        time.sleep(0.005)
+
+
 def spin(node_class, args=None, multithreaded: bool = False) -> None:
-    """Run one node of ``node_class`` (multi-threaded if its callbacks must overlap)."""
+    """Run one node of ``node_class`` (multi-threaded if its callbacks must overlap) until
+    Ctrl-C, SIGTERM or a shutdown of ROS; the main thread polls the context every SPIN_POLL s.
+    A crash (SIGSEGV, SIGABRT) prints every thread's Python traceback."""
+    faulthandler.enable()
     check_ament_prefix()
     rclpy.init(args=args)
-    node = node_class()
     executor = MultiThreadedExecutor() if multithreaded else SingleThreadedExecutor()
-    executor.add_node(node)
+    node = None
     try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        node = node_class()
+        executor.add_node(node)
+        while executor.context.ok():
+            executor.spin_once(timeout_sec=SPIN_POLL)
+    except KeyboardInterrupt:
+        _set_stop_handlers(signal.SIG_IGN)   # before the wait: a second Ctrl-C would trigger again
+        _await_signal_shutdown(executor.context)
+    except (ExternalShutdownException, RCLError):
+        if executor.context.ok():
+            raise   # not ROS shut down under the wait (rclpy's signal thread does on SIGTERM)
     finally:
+        _set_stop_handlers(signal.SIG_IGN)
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)
+        signal.alarm(CLEAN_UP_DEADLINE)
+        rclpy.try_shutdown()   # a callback still running (a solve) sees it and ends
         executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+        if node is not None:
+            node.destroy_node()
 
 
 def spin_in_background(executor) -> threading.Thread:
@@ -91,14 +127,22 @@ def client_node(name: str, args=None, node_classes=()):
     for node in [*nodes, client]:
         executor.add_node(node)
     thread = spin_in_background(executor)
+    handlers = {}
     try:
         yield client
+    except KeyboardInterrupt:
+        handlers = _set_stop_handlers(signal.SIG_IGN)
+        _await_signal_shutdown(client.context)
+        raise
     finally:
+        handlers = handlers or _set_stop_handlers(signal.SIG_IGN)
         executor.shutdown()
         thread.join(timeout=10.0)   # a spin thread still in rcl at exit aborts the process (std::terminate)
         for node in [*nodes, client]:
             node.destroy_node()
         rclpy.try_shutdown()
+        for number, handler in handlers.items():
+            signal.signal(number, signal.SIG_DFL if handler is None else handler)
 
 
 class ServiceCallError(RuntimeError):
