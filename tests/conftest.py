@@ -26,6 +26,11 @@ from pitch_model.core.muscles import MuscleSet  # noqa: E402
 from pitch_model.node.ros_common import LATCHED, call, spin_in_background  # noqa: E402
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "compute: a test file that may share the machine (it starts no node, serves "
+                            "no other process and bounds no wall time); ./scripts/test runs these files on two workers")
+
+
 @pytest.fixture(scope="session")
 def pitcher() -> PitcherModel:
     """The default pitcher (1.905 m, 97.5 kg), built once."""

@@ -1,8 +1,11 @@
 """Reserve and primary actuators as Section 2.1 and Appendix A define them."""
 import casadi as ca
 import numpy as np
+import pytest
 
 from pitch_model.core.actuators import Actuators
+
+pytestmark = pytest.mark.compute
 
 
 def test_seven_reserves_on_the_throwing_arm_and_27_primaries(pitcher):

@@ -14,6 +14,8 @@ from pitch_model.core.elbow import articulation_moment_arm, elbow_loads
 from pitch_model.core.muscles import MuscleSet
 from pitch_samples import synthetic_analysis, synthetic_trajectory
 
+pytestmark = pytest.mark.compute
+
 
 @pytest.fixture(scope="module")
 def muscles(pitcher):

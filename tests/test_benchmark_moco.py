@@ -19,6 +19,8 @@ sys.path.insert(0, str(pathlib.Path(__file__).parent / "benchmarks"))
 import moco_side_by_side as benchmark  # noqa: E402
 from moco_requests import arm_request, free_coordinates  # noqa: E402
 
+pytestmark = pytest.mark.compute
+
 
 def test_moco_reports_the_objective_our_nlp_gives_its_iterate(pitcher, tmp_path):
     muscles = MuscleSet.build(pitcher)

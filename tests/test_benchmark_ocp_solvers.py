@@ -4,6 +4,10 @@ import pathlib
 import subprocess
 import sys
 
+import pytest
+
+pytestmark = pytest.mark.compute
+
 BENCHMARK = pathlib.Path(__file__).parent / "benchmarks" / "ocp_solvers.py"
 
 

@@ -5,6 +5,10 @@ import pathlib
 import subprocess
 import sys
 
+import pytest
+
+pytestmark = pytest.mark.compute
+
 BENCHMARK = pathlib.Path(__file__).parent / "benchmarks" / "solve_case.py"
 
 

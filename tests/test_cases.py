@@ -5,6 +5,8 @@ import pytest
 
 from pitch_optimizer.core.cases import RequestError, resolve
 
+pytestmark = pytest.mark.compute
+
 DEFAULTS = {"mesh_intervals": 50, "max_iterations": 1000, "max_wall_time": 600.0}
 
 

@@ -8,6 +8,8 @@ from conftest import smooth_arm_motion
 from pitch_optimizer.core.collocation_error import CollocationError, midpoint_residuals
 from pitch_optimizer.core.node_model import node_function
 
+pytestmark = pytest.mark.compute
+
 @pytest.fixture(scope="module")
 def node(pitcher, pitcher_muscles):
     return node_function(pitcher, pitcher_muscles)

@@ -7,6 +7,8 @@ import pytest
 from oracles import ask_opensim
 from pitch_model.core.contact import PARAMETERS, sphere_ground_force, sphere_mound_force
 
+pytestmark = pytest.mark.compute
+
 
 def opensim_forces(params, radius, states):
     """Sphere forces (world frame) from OpenSim, computed in a separate process (see oracles/)."""

@@ -20,6 +20,8 @@ from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.reference import default_reference
 from pitch_optimizer.core.transcription import Transcription
 
+pytestmark = pytest.mark.compute
+
 
 def _reference_derivatives(tr, x, lam_f, lam_g):
     """f, grad f, g, dg/dx and the Hessian's upper triangle, by CasADi from the expanded NLP."""

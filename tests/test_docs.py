@@ -5,6 +5,8 @@ import re
 import pytest
 import yaml
 
+pytestmark = pytest.mark.compute
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 NODES = {  # package -> its node module

@@ -6,6 +6,8 @@ from pitch_model.core.dynamics import forward_kinematics, inverse_dynamics
 from pitch_model.core.elbow import articulation_moment_arm, elbow_loads, elbow_loads_function
 from pitch_model.core.muscles import MuscleSet
 
+pytestmark = pytest.mark.compute
+
 CONTACTS = ["lead_heel", "rear_foot"]
 
 

@@ -16,6 +16,8 @@ from pitch_analysis.core.report import MPH, write_report
 from pitch_model.core.muscles import MuscleSet
 from pitch_samples import synthetic_analysis
 
+pytestmark = pytest.mark.compute
+
 PLOTS = (plot_ucl_load, plot_muscle_forces, plot_ground_reaction, plot_reserve_actuators, plot_measures)
 NAMES = {"ucl_load.png", "muscle_forces.png", "ground_reaction.png", "reserve_actuators.png", "pitch_measures.png"}
 

@@ -10,6 +10,8 @@ from pitch_model.core.dynamics import forward_kinematics
 from pitch_optimizer.core.forward_play import played_forward, played_release_speed
 from pitch_optimizer.core.node_model import node_function
 
+pytestmark = pytest.mark.compute
+
 
 def test_the_controls_of_a_smooth_motion_play_it_back(pitcher, pitcher_muscles):
     node = node_function(pitcher, pitcher_muscles)

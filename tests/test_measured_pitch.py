@@ -24,6 +24,8 @@ from pitch_optimizer.core.reference_motion import TRANSLATIONS, ReferenceMotion
 from pitch_optimizer.core.request_options import add_pitcher_arguments, add_request_arguments, request_argv
 from pitch_optimizer.node.solve_client import request_of
 
+pytestmark = pytest.mark.compute
+
 LIMITS = {"mesh_intervals": 5, "max_iterations": 10, "max_wall_time": 10.0}
 LEAD_LEG = ("hip_flexion_l", "hip_adduction_l", "hip_rotation_l", "knee_angle_l", "ankle_angle_l")
 

@@ -11,6 +11,8 @@ from pitch_model.core.dynamics import inverse_dynamics
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.pitcher_data import load_spec
 
+pytestmark = pytest.mark.compute
+
 PAPER = pathlib.Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "pitching-paper.txt"
 TRANSLATIONS = ("pelvis_tx", "pelvis_ty", "pelvis_tz")
 

@@ -9,6 +9,8 @@ from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.node_model import LEAD_SPHERES, node_function
 from pitch_optimizer.core.reference import default_reference
 
+pytestmark = pytest.mark.compute
+
 
 def contact(node, model, muscles, q):
     zero = np.zeros(model.nq)

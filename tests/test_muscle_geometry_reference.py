@@ -15,6 +15,8 @@ import subprocess
 
 import pytest
 
+pytestmark = pytest.mark.compute
+
 REPO = pathlib.Path(__file__).resolve().parents[1]
 TOOL = REPO / "tools" / "fit_muscle_geometry.py"
 COORDINATES = ("shoulder_flexion_r", "shoulder_abduction_r", "shoulder_rotation_r", "elbow_flexion_r",

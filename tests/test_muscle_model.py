@@ -7,6 +7,8 @@ import pytest
 from oracles import ask_opensim
 from pitch_model.core import muscle_model as mm
 
+pytestmark = pytest.mark.compute
+
 PARAMS = mm.MuscleParameters(
     name="test", max_isometric_force=1000.0, optimal_fiber_length=0.1, tendon_slack_length=0.2,
     pennation_angle=0.2, max_contraction_velocity=10.0, activation_time_constant=0.005,

@@ -7,6 +7,8 @@ import yaml
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_data import default_data_file
 
+pytestmark = pytest.mark.compute
+
 MUSCLES = ["PT", "FCR", "FCU", "PL", "FDSL", "FDSR", "FDSM", "FDSI", "BIClong", "BICshort",
            "TRImed", "TRIlat", "TRIlong", "ANC", "BRA"]
 

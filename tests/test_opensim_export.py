@@ -14,6 +14,8 @@ from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.opensim_export import OpenSimError, describe, export, opensim_exponents, to_ground
 
+pytestmark = pytest.mark.compute
+
 POINTS = ("ball", "hand_r", "hand_l", "foot_r", "foot_l", "rear_foot", "lead_heel", "lead_toe", "elbow_r", "head_vertex")
 
 

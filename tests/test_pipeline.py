@@ -8,6 +8,8 @@ from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.results import trajectory_record
 
+pytestmark = pytest.mark.compute
+
 LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 120.0}
 
 

@@ -23,6 +23,8 @@ from pitch_model.core.elbow import VALGUS_RESISTING_AXIS
 from pitch_model.core.muscles import MuscleSet
 from pitch_samples import synthetic_trajectory
 
+pytestmark = pytest.mark.compute
+
 
 @pytest.fixture(scope="module")
 def muscles(pitcher):

@@ -12,6 +12,8 @@ from pitch_optimizer.core.problem import DeclarationError, declare
 from pitch_optimizer.core.terms import Parameter
 from pitch_optimizer.core.transcription import Transcription
 
+pytestmark = pytest.mark.compute
+
 LIMITS = {"mesh_intervals": 5, "max_iterations": 10, "max_wall_time": 10.0}
 REFERENCE = {"reference_time": np.array([0.0, 0.7]), "reference_duration": 0.7, "valgus_reference": 1.0}
 

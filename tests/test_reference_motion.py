@@ -13,6 +13,8 @@ from pitch_optimizer.core.motion_files import DEFAULT_NAME_MAP, ReferenceWarning
 from pitch_optimizer.core.reference import EVENTS, default_reference, load_spec, segment_angles
 from pitch_optimizer.core.reference_motion import TRANSLATIONS, ReferenceMotion
 
+pytestmark = pytest.mark.compute
+
 DEG = math.pi / 180.0
 
 

@@ -13,6 +13,8 @@ from pitch_optimizer.core.cases import load_cases, resolve
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.terms import support_points
 
+pytestmark = pytest.mark.compute
+
 LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 300.0}
 
 

@@ -2,9 +2,12 @@
 import casadi as ca
 import numpy as np
 import pinocchio as pin
+import pytest
 
 from conftest import rnea_with_point_forces
 from pitch_model.core.symbolic_dynamics import inverse_dynamics_function
+
+pytestmark = pytest.mark.compute
 
 CONTACTS = ["lead_heel", "lead_toe", "rear_foot", "ball"]
 

@@ -14,6 +14,8 @@ from pitch_model.core.pitcher_identity import PitcherIdentity, data_digest
 from pitch_model.core.trajectory import NOT_PLAYED, Trajectory, TrajectoryError
 from pitch_samples import synthetic_trajectory, trajectory_message_of
 
+pytestmark = pytest.mark.compute
+
 
 @pytest.fixture(scope="module")
 def record(pitcher):

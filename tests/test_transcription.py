@@ -13,6 +13,8 @@ from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.transcription import Transcription
 
+pytestmark = pytest.mark.compute
+
 LIMITS = {"mesh_intervals": 6, "max_iterations": 300, "max_wall_time": 120.0}
 
 

@@ -13,6 +13,8 @@ from pitch_model.core.contact import sphere_ground_force
 from pitch_optimizer.core.terms import (ActuatorDynamics, ControlRate, MeshPoints, RearFootFriction, RearFootPosition, RearFootSlides,
                                         RearFootSliding, TorqueVelocity, pinned_points)
 
+pytestmark = pytest.mark.compute
+
 LIMITS = {"mesh_intervals": 5, "max_iterations": 10, "max_wall_time": 10.0}
 
 

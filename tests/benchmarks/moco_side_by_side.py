@@ -5,7 +5,8 @@ Run: `source scripts/setup_env.sh && python tests/benchmarks/moco_side_by_side.p
 case1] [--arm-mesh 50] [--arm-tolerance 1e-4] [--case-mesh 50] [--moco-cap 3600] [--verify-cap 300]
 [--arm-guess-mesh 25] [--verbose] [--output DIR]`.
 
-- ``arm``: cases.yaml's ``throwing_arm``, then Moco again from our optimum (do the optima agree?). The 7 right-arm coordinates move, with their reserve
+- ``arm``: cases.yaml's ``throwing_arm``, then both again from our optimum (do the optima agree,
+  and what does each take to certify one?). The 7 right-arm coordinates move, with their reserve
   actuators and the 15 muscles; every other joint is held at the initial pose (a weld in
   Moco). The ball must reach ``arm_ball_speed`` at release at the least of Eq. (1)'s effort,
   over a fixed ``arm_duration``, from rest.
@@ -182,6 +183,23 @@ def solve_ours(tr: Transcription, x0: np.ndarray, tolerance: float):
                                     max_wall_time=3600.0)).solve(tr, x0)
 
 
+def ours_row(model, muscles, tr: Transcription, problem, x0: np.ndarray, tolerance: float, set_up: float, label: str) -> dict:
+    """Our solve from ``x0`` on ``tr`` (wall time: ``set_up`` s plus the solve), its record and row."""
+    start = time.perf_counter() - set_up
+    result = solve_ours(tr, x0, tolerance)
+    wall = time.perf_counter() - start
+    print(f"arm: ours from {label}: {wall:.1f} s, {result.iterations} iterations, {result.status}, "
+          f"objective {result.objective:.6g}; Moco's turn", flush=True)
+    solution = tr.unpack(result.x)
+    free = free_coordinates(model, problem)
+    played = played_release_speed(model, tr.node, solution, free=free)
+    record = trajectory_record(model, muscles, types.SimpleNamespace(
+        solution=solution, converged=result.converged, status=result.status, iterations=result.iterations,
+        wall_time=wall, played_ball_speed=played), "ours-arm", "", "", PitcherIdentity.of(model))
+    return {"status": result.status, "iterations": result.iterations, "objective": result.objective, "wall_time": wall,
+            "record": record, "free": free, "x": result.x}
+
+
 def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathlib.Path, log,
             tolerance: float = TOLERANCE, guess_mesh: int = 0) -> None:
     problem = arm_problem(model, mesh)
@@ -189,29 +207,19 @@ def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathl
     tr = Transcription(model, muscles, problem, mesh)
     set_up = time.perf_counter() - start
     x0 = arm_guess(model, muscles, tr, guess_mesh, tolerance)
-    start = time.perf_counter() - set_up     # our wall time: the set-up and the solve, not the guess
-    result = solve_ours(tr, x0, tolerance)
-    wall = time.perf_counter() - start
-    print(f"arm: ours from the common guess: {wall:.1f} s, {result.iterations} iterations, {result.status}, "
-          f"objective {result.objective:.6g}; Moco's turn", flush=True)
-    solution = tr.unpack(result.x)
-    played = played_release_speed(model, tr.node, solution, free=free_coordinates(model, problem))
-    record = trajectory_record(model, muscles, types.SimpleNamespace(
-        solution=solution, converged=result.converged, status=result.status, iterations=result.iterations,
-        wall_time=wall, played_ball_speed=played), "ours-arm", "", "", PitcherIdentity.of(model))
-    ours = {"status": result.status, "iterations": result.iterations, "objective": result.objective, "wall_time": wall,
-            "record": record, "free": free_coordinates(model, problem)}
+    ours = ours_row(model, muscles, tr, problem, x0, tolerance, set_up, "the common guess")
     osim = export(out / "pitcher.osim", model, muscles, overwrite=True)
     moco = solve_moco(arm_request(model, muscles, problem, tr, x0, osim, out, tolerance, MAX_ITERATIONS), cap, log)
     compare("arm", model, muscles, ours, moco_row(moco, "throwing_arm"), welded=True)
     if not verify_cap:
         return
-    # The same problem for Moco from our optimum: are the optima the same? (not a timing)
+    # Both again from our optimum: do the optima agree, and what does certifying one cost each?
     again = out / "from_ours"
     again.mkdir(exist_ok=True)
-    moco = solve_moco(arm_request(model, muscles, problem, tr, result.x, osim, again, tolerance, MAX_ITERATIONS),
+    warm = ours_row(model, muscles, tr, problem, ours["x"], tolerance, set_up, "our optimum")
+    moco = solve_moco(arm_request(model, muscles, problem, tr, ours["x"], osim, again, tolerance, MAX_ITERATIONS),
                       verify_cap, log)
-    compare("arm, Moco from our optimum", model, muscles, ours, moco_row(moco, "throwing_arm"), welded=True)
+    compare("arm, both from our optimum", model, muscles, warm, moco_row(moco, "throwing_arm"), welded=True)
 
 
 def run_case1(model, muscles, mesh: int, cap: float, out: pathlib.Path, log) -> None:
@@ -237,7 +245,7 @@ def main(argv=None) -> int:
     parser.add_argument("--case-mesh", type=int, default=50, help="mesh intervals of Case 1 (both; the node's default)")
     parser.add_argument("--moco-cap", type=float, default=3600.0, help="s per problem: Moco is stopped there")
     parser.add_argument("--verify-cap", type=float, default=300.0,
-                        help="s: Moco from our arm optimum is stopped there (0: not run)")
+                        help="s: the cap of Moco from our arm optimum (both solvers start there; 0: not run)")
     parser.add_argument("--arm-guess-mesh", type=int, default=0,
                         help="the arm's common guess: our optimum on this coarser mesh, refined (default 0: held still)")
     parser.add_argument("--verbose", action="store_true", help="print Moco's IPOPT iterations as they come")
