@@ -62,10 +62,12 @@ def _set_stop_handlers(handler) -> dict:
     return {number: signal.signal(number, handler) for number in STOP_SIGNALS}
 
 
-def _await_signal_shutdown(context) -> None:
-    """After a KeyboardInterrupt: wait (at most SIGNAL_SHUTDOWN_WAIT s) until rclpy's signal
-    thread has shut ``context`` down. It triggers every executor's guard conditions first, and
-    destroying them meanwhile (the clean-up does) is a use after free."""
+def _after_interrupt(context) -> None:
+    """After a KeyboardInterrupt: ignore further stop signals (another would trigger again), then
+    wait (at most SIGNAL_SHUTDOWN_WAIT s) until rclpy's signal thread has shut ``context`` down.
+    It triggers every executor's guard conditions first, and destroying them meanwhile (the
+    clean-up does) is a use after free."""
+    _set_stop_handlers(signal.SIG_IGN)
     end = time.monotonic() + SIGNAL_SHUTDOWN_WAIT
     while context.ok() and time.monotonic() < end:
         time.sleep(0.005)
@@ -86,8 +88,7 @@ def spin(node_class, args=None, multithreaded: bool = False) -> None:
         while executor.context.ok():
             executor.spin_once(timeout_sec=SPIN_POLL)
     except KeyboardInterrupt:
-        _set_stop_handlers(signal.SIG_IGN)   # before the wait: a second Ctrl-C would trigger again
-        _await_signal_shutdown(executor.context)
+        _after_interrupt(executor.context)
     except (ExternalShutdownException, RCLError):
         if executor.context.ok():
             raise   # not ROS shut down under the wait (rclpy's signal thread does on SIGTERM)
@@ -127,15 +128,14 @@ def client_node(name: str, args=None, node_classes=()):
     for node in [*nodes, client]:
         executor.add_node(node)
     thread = spin_in_background(executor)
-    handlers = {}
+    handlers = {number: signal.getsignal(number) for number in STOP_SIGNALS}
     try:
         yield client
     except KeyboardInterrupt:
-        handlers = _set_stop_handlers(signal.SIG_IGN)
-        _await_signal_shutdown(client.context)
+        _after_interrupt(client.context)
         raise
     finally:
-        handlers = handlers or _set_stop_handlers(signal.SIG_IGN)
+        _set_stop_handlers(signal.SIG_IGN)
         executor.shutdown()
         thread.join(timeout=10.0)   # a spin thread still in rcl at exit aborts the process (std::terminate)
         for node in [*nodes, client]:
