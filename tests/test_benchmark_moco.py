@@ -69,3 +69,16 @@ def test_moco_welds_the_held_joints_at_the_initial_pose(pitcher, tmp_path):
     data = pitcher.create_data()
     ours = [to_ground(pitcher.frame_position(data, pitcher.initial_pose, m)) for m in markers]
     np.testing.assert_allclose(answer["markers"], ours, atol=1e-9, rtol=0)
+
+
+def test_the_conservative_headline_agrees_only_for_two_converged_optima_within_one_percent(capsys):
+    moco = {"objective": 0.4844, "solution": "moco_throwing_arm.sto", "status": "throwing_arm: Solve_Succeeded",
+            "wall_time": 330.0}
+    ours = {"objective": 0.4843, "status": "Solve_Succeeded", "wall_time": 20.0}
+    benchmark.conservative(moco, 1e-4, ours, 1e-6)
+    assert "= 16.5 (optima agree: objectives 0.021 % apart)" in capsys.readouterr().out
+    for moco_case, ours_case in ((dict(moco, solution=None, status="stopped at the cap (900 s)"), ours),
+                                 (dict(moco, objective=0.4843 * 1.011), ours),
+                                 (moco, dict(ours, status="Maximum_Iterations_Exceeded"))):
+        benchmark.conservative(moco_case, 1e-4, ours_case, 1e-6)
+        assert "(optima do not agree" in capsys.readouterr().out

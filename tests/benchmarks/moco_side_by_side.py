@@ -3,7 +3,7 @@ one run.
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/moco_side_by_side.py [--problems arm
 case1] [--arm-mesh 50] [--arm-tolerance 1e-4] [--case-mesh 50] [--moco-cap 3600] [--verify-cap 300]
-[--arm-guess-mesh 25] [--verbose] [--output DIR]`.
+[--arm-guess-mesh 25] [--strict-tolerance 1e-6] [--verbose] [--output DIR]`.
 
 - ``arm``: cases.yaml's ``throwing_arm``, then both again from our optimum (do the optima agree,
   and what does each take to certify one?). The 7 right-arm coordinates move, with their reserve
@@ -27,7 +27,9 @@ whether each solution is a motion of the model (its collocation error; for the a
 speed its controls make when played forward, pitch_optimizer core.forward_play), then the RMS difference of the two solutions' joint angles (deg, over normalized time). The
 headline is Moco's wall time over ours, with the objectives' relative difference (agreement
 means within 1 %). At the cap, Moco's last IPOPT line gives its objective and primal
-infeasibility.
+infeasibility. For the arm, a conservative headline follows: Moco's run from our optimum over
+ours from the common guess at ``--strict-tolerance``, every advantage given to Moco (the warm
+start, the looser tolerance); it is a ratio of converged optima where the like-for-like one is not.
 """
 from __future__ import annotations
 
@@ -189,7 +191,7 @@ def ours_row(model, muscles, tr: Transcription, problem, x0: np.ndarray, toleran
     result = solve_ours(tr, x0, tolerance)
     wall = time.perf_counter() - start
     print(f"arm: ours from {label}: {wall:.1f} s, {result.iterations} iterations, {result.status}, "
-          f"objective {result.objective:.6g}; Moco's turn", flush=True)
+          f"objective {result.objective:.6g}", flush=True)
     solution = tr.unpack(result.x)
     free = free_coordinates(model, problem)
     played = played_release_speed(model, tr.node, solution, free=free)
@@ -201,7 +203,7 @@ def ours_row(model, muscles, tr: Transcription, problem, x0: np.ndarray, toleran
 
 
 def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathlib.Path, log,
-            tolerance: float = TOLERANCE, guess_mesh: int = 0) -> None:
+            tolerance: float = TOLERANCE, guess_mesh: int = 0, strict_tolerance: float = 0.0) -> None:
     problem = arm_problem(model, mesh)
     start = time.perf_counter()
     tr = Transcription(model, muscles, problem, mesh)
@@ -219,7 +221,22 @@ def run_arm(model, muscles, mesh: int, cap: float, verify_cap: float, out: pathl
     warm = ours_row(model, muscles, tr, problem, ours["x"], tolerance, set_up, "our optimum")
     moco = solve_moco(arm_request(model, muscles, problem, tr, ours["x"], osim, again, tolerance, MAX_ITERATIONS),
                       verify_cap, log)
-    compare("arm, both from our optimum", model, muscles, warm, moco_row(moco, "throwing_arm"), welded=True)
+    moco = moco_row(moco, "throwing_arm")
+    compare("arm, both from our optimum", model, muscles, warm, moco, welded=True)
+    if strict_tolerance:
+        strict = ours_row(model, muscles, tr, problem, x0, strict_tolerance, set_up, f"the common guess at tol {strict_tolerance:g}")
+        conservative(moco, tolerance, strict, strict_tolerance)
+
+
+def conservative(moco: dict, tolerance: float, ours: dict, strict_tolerance: float) -> None:
+    """The ratio with every advantage given to Moco: Moco warm-started at our optimum and at
+    ``tolerance``, over ours from the common guess at the stricter ``strict_tolerance``."""
+    gap = abs(moco["objective"] - ours["objective"]) / abs(ours["objective"])
+    converged = moco["solution"] is not None and "Solve_Succeeded" in moco["status"]
+    agree = "optima agree" if gap <= 0.01 and converged and ours["status"] == "Solve_Succeeded" else "optima do not agree"
+    print(f"arm: conservative headline: Moco from our optimum at tol {tolerance:g} ({moco['wall_time']:.1f} s, {moco['status']}) "
+          f"/ ours from the common guess at tol {strict_tolerance:g} ({ours['wall_time']:.1f} s, {ours['status']}) = "
+          f"{moco['wall_time'] / ours['wall_time']:.1f} ({agree}: objectives {100 * gap:.3f} % apart)", flush=True)
 
 
 def run_case1(model, muscles, mesh: int, cap: float, out: pathlib.Path, log) -> None:
@@ -248,6 +265,8 @@ def main(argv=None) -> int:
                         help="s: the cap of Moco from our arm optimum (both solvers start there; 0: not run)")
     parser.add_argument("--arm-guess-mesh", type=int, default=0,
                         help="the arm's common guess: our optimum on this coarser mesh, refined (default 0: held still)")
+    parser.add_argument("--strict-tolerance", type=float, default=1e-6,
+                        help="ours again from the common guess at this tol, for the conservative headline (0: not run)")
     parser.add_argument("--verbose", action="store_true", help="print Moco's IPOPT iterations as they come")
     parser.add_argument("--output", type=pathlib.Path, help="directory for the .osim and Moco's solutions (default: a temporary one)")
     options = parser.parse_args(argv)
@@ -262,7 +281,7 @@ def main(argv=None) -> int:
             stale.unlink()
         if name == "arm":
             run_arm(model, muscles, options.arm_mesh, options.moco_cap, options.verify_cap, directory, log,
-                    options.arm_tolerance, options.arm_guess_mesh)
+                    options.arm_tolerance, options.arm_guess_mesh, options.strict_tolerance)
         else:
             run_case1(model, muscles, options.case_mesh, options.moco_cap, directory, log)
     return 0
