@@ -2,8 +2,10 @@
 
 Run: `source scripts/setup_env.sh && python tests/benchmarks/levers.py [--case 1] [--mesh 20]
 [--formulation well_posed] [--set c_shoulder_rotation=0.001 lead_ground=mound ...]
-[--primary-peak-scale 0.5] [--output DIR]`. ``--set`` changes a case value (a CaseSpec field or a
-cases.yaml default) by name; 0 turns off an entry with ``when:`` that value.
+[--primary-peak-scale 0.5] [--reference-set solver.pelvis_height_sd=0.02 ...] [--output DIR]`.
+``--set`` changes a case value (a CaseSpec field or a cases.yaml default) by name; 0 turns off an
+entry with ``when:`` that value. ``--reference-set`` changes a value of the default reference's
+data file (reference_pitch.yaml) by its dotted path; the changed file is written beside the run.
 ``--primary-peak-scale`` multiplies the 27 primary actuators' peak torques: Appendix A's are
 twice the mean peak torques of the paper's inverse dynamics (Section 2.1), so 0.5 gives those.
 
@@ -29,6 +31,7 @@ import tempfile
 
 import numpy as np
 import pinocchio as pin
+import yaml
 
 from pitch_analysis.core.analysis import analyse_in_process
 from pitch_analysis.core.published_ranges import band_count
@@ -39,7 +42,7 @@ from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.collocation_error import record_error
 from pitch_optimizer.core.pipeline import solve_case
-from pitch_optimizer.core.reference import default_reference
+from pitch_optimizer.core.reference import default_reference, load_spec
 from pitch_optimizer.core.reference_motion import TRANSLATIONS
 from pitch_optimizer.core.results import case_yaml, save_solution, trajectory_record
 
@@ -59,6 +62,26 @@ def with_values(spec, settings):
         else:
             raise SystemExit(f"--set {setting}: no case value named {name!r}")
     return dataclasses.replace(spec, constants=constants)
+
+
+def reference_with(model, settings, data_file: pathlib.Path):
+    """The default reference, with ``path.to.key=value`` settings applied to its data file (the
+    changed file is written to ``data_file``)."""
+    if not settings:
+        return default_reference(model)
+    spec = load_spec()
+    for setting in settings:
+        path, value = setting.split("=")
+        *parents, key = path.split(".")
+        entry = spec
+        for parent in parents:
+            entry = entry[parent]
+        if key not in entry:
+            raise SystemExit(f"--reference-set {setting}: reference_pitch.yaml has no {path!r}")
+        entry[key] = float(value)
+    data_file.parent.mkdir(parents=True, exist_ok=True)
+    data_file.write_text(yaml.safe_dump(spec, sort_keys=False), encoding="utf-8")
+    return default_reference(model, data_file=data_file)
 
 
 def targets(model, record, reference) -> dict:
@@ -94,6 +117,8 @@ def main(argv=None):
     parser.add_argument("--set", nargs="*", default=[], dest="settings", metavar="NAME=VALUE")
     parser.add_argument("--primary-peak-scale", type=float, default=1.0,
                         help="the primary actuators' peak torques times this (0.5: the paper's inverse-dynamics means)")
+    parser.add_argument("--reference-set", nargs="*", default=[], metavar="PATH=VALUE",
+                        help="a value of reference_pitch.yaml by its dotted path, e.g. solver.pelvis_height_sd=0.02")
     parser.add_argument("--max-wall-time", type=float, default=3600.0)
     parser.add_argument("--output", default=None)
     args = parser.parse_args(argv)
@@ -103,15 +128,15 @@ def main(argv=None):
     muscles = MuscleSet.build(model)
     limits = {"mesh_intervals": args.mesh, "max_iterations": 3000, "max_wall_time": args.max_wall_time}
     spec = with_values(resolve(args.case, {"formulation": args.formulation}, limits), args.settings)
-    reference = default_reference(model)
-    result = solve_case(model, muscles, spec, reference)
     output = pathlib.Path(args.output or tempfile.mkdtemp(prefix="levers-")) / f"case{args.case}-{args.formulation}"
-    record = trajectory_record(model, muscles, result, output.name, f"levers: {' '.join(args.settings)}",
+    reference = reference_with(model, args.reference_set, output.with_name(f"{output.name}-reference_pitch.yaml"))
+    result = solve_case(model, muscles, spec, reference)
+    record = trajectory_record(model, muscles, result, output.name, f"levers: {' '.join(args.settings + args.reference_set)}",
                                case_yaml(spec, "published-kinematics fastball"), PitcherIdentity.of(model))
     save_solution(output, record)
     analysis = analyse_in_process(record, model, muscles)
     steps = f"{result.tracking.iterations} + {result.predictive.iterations if result.predictive else 0}"
-    print(f"Case {args.case}, {args.formulation} {' '.join(args.settings)}, {args.mesh} intervals: {result.status}, "
+    print(f"Case {args.case}, {args.formulation} {' '.join(args.settings + args.reference_set)}, {args.mesh} intervals: {result.status}, "
           f"{steps} iterations, {result.wall_time:.0f} s, objective {result.solution['objective']:.6e}; run in {output}")
     for name, measure in analysis.measures.items():
         print(f"  {name:38s} {measure.value:9.2f} {measure.unit:5s} {analysis.verdicts[name].status}")
