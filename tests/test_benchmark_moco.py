@@ -82,3 +82,9 @@ def test_the_conservative_headline_agrees_only_for_two_converged_optima_within_o
                                  (moco, dict(ours, status="Maximum_Iterations_Exceeded"))):
         benchmark.conservative(moco_case, 1e-4, ours_case, 1e-6)
         assert "(optima do not agree" in capsys.readouterr().out
+
+
+def test_a_strict_tolerance_not_below_the_arm_tolerance_is_refused(capsys):
+    with pytest.raises(SystemExit):
+        benchmark.main(["--problems", "arm", "--arm-tolerance", "1e-6", "--strict-tolerance", "1e-4"])
+    assert "--strict-tolerance 0.0001 must be below --arm-tolerance 1e-06" in capsys.readouterr().err

@@ -270,6 +270,8 @@ def main(argv=None) -> int:
     parser.add_argument("--verbose", action="store_true", help="print Moco's IPOPT iterations as they come")
     parser.add_argument("--output", type=pathlib.Path, help="directory for the .osim and Moco's solutions (default: a temporary one)")
     options = parser.parse_args(argv)
+    if options.strict_tolerance and options.strict_tolerance >= options.arm_tolerance:
+        parser.error(f"--strict-tolerance {options.strict_tolerance:g} must be below --arm-tolerance {options.arm_tolerance:g}")
     out = options.output or pathlib.Path(tempfile.mkdtemp(prefix="moco_side_by_side_"))
     model = PitcherModel.build()
     muscles = MuscleSet.build(model)
