@@ -49,5 +49,6 @@ def test_a_tighter_pelvis_height_makes_a_reference_that_sinks_less(pitcher, tmp_
         return z[0] - min(z)
 
     assert drop(0.02) < drop(0.15)
-    with pytest.raises(SystemExit, match="no 'solver.pelvis_height'"):
-        reference_with(pitcher, ["solver.pelvis_height=0.1"], tmp_path / "bad.yaml")
+    for path in ("solver.pelvis_height", "solvers.pelvis_height_sd"):
+        with pytest.raises(SystemExit, match=f"no '{path}'"):
+            reference_with(pitcher, [f"{path}=0.1"], tmp_path / "bad.yaml")

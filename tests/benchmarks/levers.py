@@ -75,8 +75,8 @@ def reference_with(model, settings, data_file: pathlib.Path):
         *parents, key = path.split(".")
         entry = spec
         for parent in parents:
-            entry = entry[parent]
-        if key not in entry:
+            entry = entry.get(parent) if isinstance(entry, dict) else None
+        if not isinstance(entry, dict) or key not in entry:
             raise SystemExit(f"--reference-set {setting}: reference_pitch.yaml has no {path!r}")
         entry[key] = float(value)
     data_file.parent.mkdir(parents=True, exist_ok=True)

@@ -31,6 +31,7 @@ and lead-knee flexion at foot contact and at release.
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import pathlib
 import sys
@@ -90,8 +91,10 @@ class StrideGeometry:
             legs.append(np.linalg.norm(self.at(q0, f"ankle_{side}") - self.at(q0, f"hip_{side}")))
         return float(r_hip + max(legs))
 
-    def bound(self, stride: float) -> float:
-        """No pose at a stride of ``stride`` m has the pelvis origin higher than this (m)."""
+    @functools.cached_property
+    def _highest_ankles_and_reaches(self) -> tuple[float, float, float, float]:
+        """The stride-free part of :meth:`bound` (m): the highest lead and rear ankle, and the
+        reach of each leg."""
         model, q0 = self.model, self.model.initial_pose
         heel, toe, ankle = (self.at(q0, f) for f in ("lead_heel", "lead_toe", "ankle_l"))
         length = float(np.linalg.norm(toe - heel))
@@ -101,7 +104,11 @@ class StrideGeometry:
         r_heel, r_toe = float(contact["lead_heel_radius"]), float(contact["lead_toe_radius"])
         lead_ankle = r_heel + along / length * (r_toe - r_heel) + float(np.linalg.norm(offset - along * axis))
         rear_ankle = float(model.rear_foot_anchor[2] + np.linalg.norm(self.at(q0, "ankle_r") - self.at(q0, "rear_foot")))
-        lead, rear = self.reach("l", self.knee), self.reach("r", model.names.index("knee_angle_r"))
+        return lead_ankle, rear_ankle, self.reach("l", self.knee), self.reach("r", model.names.index("knee_angle_r"))
+
+    def bound(self, stride: float) -> float:
+        """No pose at a stride of ``stride`` m has the pelvis origin higher than this (m)."""
+        lead_ankle, rear_ankle, lead, rear = self._highest_ankles_and_reaches
         a = np.linspace(0.0, stride, 100001)   # the pelvis's distance ahead of the rear ankle, m
         height = np.minimum(lead_ankle + np.sqrt(np.clip(lead ** 2 - (stride - a) ** 2, 0.0, None)),
                             rear_ankle + np.sqrt(np.clip(rear ** 2 - a ** 2, 0.0, None)))
