@@ -5,7 +5,8 @@
   Clean-up waits for rclpy's signal thread, ignores further stop signals and ends by
   SIGALRM if it hangs for :data:`CLEAN_UP_DEADLINE` s; docs/decisions.md says why.
 - :func:`client_node`: the init / client node / background spin / shutdown sequence of the clients.
-- :func:`call_and_wait`, :func:`call`: a blocking service call from a node another thread spins.
+- :func:`call_and_wait`, :func:`call`: a blocking service call from a node another thread spins
+  (a query of the model node is sent again while unanswered).
 - :func:`as_float64`: a numpy array as a ``float64[]`` message field.
 - :func:`set_fields`: an rclpy message filled from a plain nested dict of its fields.
 - :func:`check_ament_prefix`: the pip route's environment is complete (else: what to source).
@@ -30,11 +31,15 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, Si
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
+from pitch_interfaces.srv import ForwardKinematics, GetModel, InverseDynamics
+
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)   # the ones rclpy's handlers shut ROS down on
 SPIN_POLL = 0.1            # s between a node's main-thread checks of its context while spinning
 SIGNAL_SHUTDOWN_WAIT = 1.0  # s at most for rclpy's signal thread to shut the context down after Ctrl-C
 CLEAN_UP_DEADLINE = 10     # s for a node's clean-up before SIGALRM ends it (ros2 launch: SIGKILL 10 s after SIGINT)
+QUERIES = (GetModel, ForwardKinematics, InverseDynamics)  # the model node's services: pure, safe to send again
+RESEND_AFTER = 1.0         # s a query first waits for its answer before it is sent again
 
 
 def as_float64(values: np.ndarray) -> array.array:
@@ -149,16 +154,32 @@ class ServiceCallError(RuntimeError):
     """The service is not available, or did not answer in time."""
 
 
-def call_and_wait(client, request, timeout: float):
-    """Send ``request`` through ``client`` and return the answer; raises :class:`ServiceCallError`."""
+def call_and_wait(client, request, timeout: float, resend_after: float = RESEND_AFTER):
+    """Send ``request`` through ``client`` and return the answer; raises :class:`ServiceCallError`.
+    A query of the model node (:data:`QUERIES`) is sent again while unanswered, after
+    ``resend_after`` s, then twice as long each time: Fast DDS drops a response when the server
+    has not yet matched the client's reader (docs/decisions.md)."""
     if not client.wait_for_service(timeout_sec=timeout):
         raise ServiceCallError(f"service {client.srv_name} not available within {timeout} s")
-    future = client.call_async(request)
-    done = threading.Event()
-    future.add_done_callback(lambda _: done.set())
-    if not done.wait(timeout):
-        raise ServiceCallError(f"service {client.srv_name} did not answer within {timeout} s")
-    return future.result()
+    deadline = time.monotonic() + timeout
+    repeat, wait = client.srv_type in QUERIES, resend_after
+    done, sent = threading.Event(), []
+    while not done.is_set():
+        left = deadline - time.monotonic()
+        if left <= 0 or (sent and not repeat):
+            for future in sent:
+                client.remove_pending_request(future)
+            raise ServiceCallError(f"service {client.srv_name} did not answer within {timeout} s")
+        future = client.call_async(request)
+        future.add_done_callback(lambda _: done.set())
+        sent.append(future)
+        done.wait(min(wait, left) if repeat else left)
+        wait *= 2
+    answered = next(future for future in sent if future.done())
+    for future in sent:
+        if not future.done():
+            client.remove_pending_request(future)
+    return answered.result()
 
 
 def call(node: Node, srv_type, name: str, request, timeout: float = 30.0):
