@@ -164,22 +164,22 @@ def call_and_wait(client, request, timeout: float, resend_after: float = RESEND_
     deadline = time.monotonic() + timeout
     repeat, wait = client.srv_type in QUERIES, resend_after
     done, sent = threading.Event(), []
-    while not done.is_set():
+    while not done.is_set() and not (sent and not repeat):
         left = deadline - time.monotonic()
-        if left <= 0 or (sent and not repeat):
-            for future in sent:
-                client.remove_pending_request(future)
-            raise ServiceCallError(f"service {client.srv_name} did not answer within {timeout} s")
+        if left <= 0:
+            break
         future = client.call_async(request)
         future.add_done_callback(lambda _: done.set())
         sent.append(future)
         done.wait(min(wait, left) if repeat else left)
         wait *= 2
-    answered = next(future for future in sent if future.done())
+    answered = [future for future in sent if future.done()]
     for future in sent:
         if not future.done():
             client.remove_pending_request(future)
-    return answered.result()
+    if not answered:
+        raise ServiceCallError(f"service {client.srv_name} did not answer within {timeout} s")
+    return answered[0].result()
 
 
 def call(node: Node, srv_type, name: str, request, timeout: float = 30.0):
