@@ -8,9 +8,9 @@ from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.results import trajectory_record
 
-pytestmark = pytest.mark.compute
+pytestmark = [pytest.mark.compute, pytest.mark.solver]
 
-LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 120.0}
+LIMITS = {"mesh_intervals": 5, "max_iterations": 3000, "max_wall_time": 120.0}   # a budget, not a count (test_support.py)
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +47,9 @@ def test_step_1_stops_at_the_tracking_tolerance_not_at_step_2s(two_cases):
     first, _, tight, _, _ = two_cases
     assert not tight.tracking_reused                         # another tracking tolerance: solved again
     assert tight.tracking.converged
-    assert tight.tracking.iterations > first.tracking.iterations   # 1e-3 takes longer than the default 1e-2
+    # From one start, the tolerance changes only where IPOPT stops: the 1e-3 run passes through
+    # the 1e-2 run's last iterate (on any machine's path), so it takes at least as many iterations.
+    assert tight.tracking.iterations >= first.tracking.iterations
 
 
 def test_step_1_runs_a_limited_memory_hessian_and_step_2_the_exact_one_by_default(two_cases):

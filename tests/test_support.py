@@ -13,9 +13,13 @@ from pitch_optimizer.core.cases import load_cases, resolve
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.terms import support_points
 
-pytestmark = pytest.mark.compute
+pytestmark = [pytest.mark.compute, pytest.mark.solver]
 
-LIMITS = {"mesh_intervals": 5, "max_iterations": 400, "max_wall_time": 300.0}
+# A budget, not a count: step 2 at 5 intervals is multi-modal, and which optimum IPOPT reaches,
+# in how many iterations, is the machine's rounding's (71 to 401 unsupported, 84 to 375 supported,
+# objectives 1.1e-3 to 2.5e-3, over 6 rounding regimes: docs/decisions.md, rounding regimes).
+# The node's default budget; a path that needs it all costs minutes, not a red suite.
+LIMITS = {"mesh_intervals": 5, "max_iterations": 3000, "max_wall_time": 300.0}
 
 
 @pytest.fixture(scope="module")
@@ -77,13 +81,15 @@ def test_by_continuation_step_2_solves_without_support_then_with_it_from_that_op
     assert continued.converged, continued.status
     order = [phase for k, (phase, _) in enumerate(phases) if k == 0 or phases[k - 1][0] != phase]
     assert order == ["unsupported", "supported"]
-    # Each attempt reports its iterations from 0 in turn; the result counts both attempts' (IPOPT's
-    # own count, which may differ from its last report by one where it ends in restoration).
-    last = {}
-    for phase, iteration in phases:
-        assert iteration == last.get(phase, -1) + 1
-        last[phase] = iteration
-    assert abs(continued.predictive.iterations - sum(last.values())) <= len(last)
+    # Each attempt reports its iterates from 0 in turn, as many as IPOPT passed to the callback
+    # (restorations add some: never counted against its iterations); the result counts both
+    # attempts' iterations by IPOPT's own statistics, on whatever path this machine's rounding takes.
+    attempts = continued.predictive.attempts
+    assert [a.phase for a in attempts] == order
+    for attempt in attempts:
+        assert [k for phase, k in phases if phase == attempt.phase] == list(range(attempt.reports))
+    assert continued.predictive.iterations == sum(a.iterations for a in attempts)
+    assert all(a.iterations > 0 for a in attempts)
     n = support_points(0.2, LIMITS["mesh_intervals"])
     assert vertical_ground_reaction(pitcher, continued.solution)[-n:].min() >= pitcher.body_weight * (1 - 1e-3)
 

@@ -11,7 +11,7 @@ from pitch_optimizer.core.solver import Solver, SolverOptions
 from pitch_optimizer.core.terms import HeldCoordinates
 from pitch_optimizer.core.transcription import Transcription
 
-pytestmark = pytest.mark.compute
+pytestmark = [pytest.mark.compute, pytest.mark.solver]
 
 LIMITS = {"mesh_intervals": 5, "max_iterations": 500, "max_wall_time": 120.0}
 

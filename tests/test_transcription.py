@@ -8,12 +8,13 @@ import pytest
 from pitch_model.core.actuators import Actuators
 from pitch_model.core.dynamics import forward_kinematics, inverse_dynamics
 from pitch_model.core.muscles import MuscleSet
-from pitch_optimizer.core.solver import Solver, SolverOptions, blas_threads, set_blas_threads, solve
+from pitch_optimizer.core.solver import (ROUNDING_REGIMES, Solver, SolverOptions, blas_threads, perturbed_guess,
+                                         rounding_regime, set_blas_threads, solve)
 from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.transcription import Transcription
 
-pytestmark = pytest.mark.compute
+pytestmark = [pytest.mark.compute, pytest.mark.solver]
 
 LIMITS = {"mesh_intervals": 6, "max_iterations": 300, "max_wall_time": 120.0}
 
@@ -83,7 +84,10 @@ def test_a_refined_guess_keeps_the_coarse_points_and_interpolates_between(held_s
 
 def test_every_iteration_is_reported(held_still):
     _, result, _, _, reports = held_still
-    assert [r.iteration for r in reports] == list(range(result.iterations + 1))
+    # one report per iterate IPOPT passed to the callback (its iterations from 0, plus any a
+    # restoration phase adds: not the same count on every machine's path)
+    assert [r.iteration for r in reports] == list(range(result.attempts[0].reports))
+    assert result.attempts[0].reports >= result.iterations + 1
     assert all(r.phase == "tracking" for r in reports)
     assert reports[-1].objective == pytest.approx(result.objective)
     assert reports[-1].primal_infeasibility < 1e-6 and reports[-1].dual_infeasibility < 1e-3
@@ -93,10 +97,12 @@ def test_every_iteration_is_reported(held_still):
 def test_solve_runs_casadis_openblas_on_the_threads_its_options_ask(held_still):
     tr, result, _, _, _ = held_still
     assert set_blas_threads(2) and blas_threads() == 2     # the PyPI CasADi bundles OpenBLAS
-    solve(tr, result.x, SolverOptions(max_iterations=1, max_wall_time=60))
-    assert blas_threads() == 1                              # the default: MUMPS on one thread
+    solve(tr, result.x, SolverOptions(max_iterations=1, max_wall_time=60, blas_threads=1))
+    assert blas_threads() == 1
     solve(tr, result.x, SolverOptions(max_iterations=1, max_wall_time=60, blas_threads=0))
     assert blas_threads() == 1                              # 0 leaves it as it is
+    solve(tr, result.x, SolverOptions(max_iterations=1, max_wall_time=60))
+    assert blas_threads() == ROUNDING_REGIMES[rounding_regime()]["blas_threads"]   # the default: 1, or PITCH_ROUNDING's
     # ... on the copy IPOPT and MUMPS run on: the process maps one (the wheel ships it under
     # several file names, and opening another by path would load a second, unused copy)
     mapped = {line.split()[-1] for line in open("/proc/self/maps") if "libcasadi-tp-openblas" in line}
@@ -120,6 +126,36 @@ def test_an_unknown_hessian_approximation_or_a_regularization_decrease_outside_0
     for bad in (0.0, 1.0, -0.5):
         with pytest.raises(ValueError, match="regularization_decrease"):
             SolverOptions(regularization_decrease=bad)
+
+
+def test_pitch_rounding_chooses_the_solvers_defaults_and_an_unknown_regime_is_refused(monkeypatch):
+    monkeypatch.setenv("PITCH_ROUNDING", "perturbed")
+    assert (SolverOptions().guess_perturbation, SolverOptions().blas_threads) == (1e-9, 1)
+    assert SolverOptions(guess_perturbation=0.0).guess_perturbation == 0.0   # an explicit option still wins
+    monkeypatch.setenv("PITCH_ROUNDING", "two_threads")
+    assert (SolverOptions().guess_perturbation, SolverOptions().blas_threads) == (0.0, 2)
+    monkeypatch.setenv("PITCH_ROUNDING", "")
+    assert (SolverOptions().guess_perturbation, SolverOptions().blas_threads) == (0.0, 1)
+    monkeypatch.setenv("PITCH_ROUNDING", "lucky")
+    with pytest.raises(ValueError, match="PITCH_ROUNDING must be one of .*'lucky'"):
+        SolverOptions()
+
+
+def test_a_perturbed_guess_moves_every_entry_by_at_most_its_share_repeatably():
+    x0 = np.array([0.0, 1e-3, -2.0, 150.0] * 50)
+    moved = perturbed_guess(x0, 1e-9)
+    step = np.abs(moved - x0) / np.maximum(np.abs(x0), 1.0)
+    assert step.max() <= 1e-9 and np.count_nonzero(step) == x0.size
+    assert np.array_equal(moved, perturbed_guess(x0, 1e-9))
+
+
+def test_a_perturbed_start_reaches_the_same_optimum_within_the_tolerance(held_still):
+    tr, result, sol, _, _ = held_still
+    other = solve(tr, tr.static_guess(0.7), SolverOptions(max_iterations=300, max_wall_time=120, guess_perturbation=1e-9,
+                                                          blas_threads=2))
+    assert other.converged, other.status
+    assert other.objective == pytest.approx(result.objective, rel=1e-4, abs=1e-8)
+    assert np.abs(tr.unpack(other.x)["q"] - sol["q"]).max() < 1e-3
 
 
 def test_one_built_solver_serves_every_target_speed_and_weight_of_a_predictive_nlp(pitcher):

@@ -93,15 +93,17 @@ class SolverCache(LruCache):
 def _support_by_continuation(supported: Transcription, x0: np.ndarray, failed: SolveResult | None,
                              options: SolverOptions, solvers: SolverCache, report, deadline: float) -> SolveResult:
     """Step 2 with the support condition from the optimum without it (both from ``x0``); the
-    result counts the iterations and times of all three attempts (``failed``: the direct one)."""
+    result counts the iterations and times of all three attempts (``failed``: the direct one) and
+    lists their IPOPT runs in order (``attempts``)."""
     free = Transcription(supported.model, supported.muscles, supported.problem.without("support"), supported.release,
                          supported.finite_differences)
     attempts = [failed] if failed else []
     attempts.append(solvers.solver(free, options).solve(free, x0, report, "unsupported", deadline))
     if attempts[-1].converged:
         attempts.append(solvers.solver(supported, options).solve(supported, attempts[-1].x, report, "supported", deadline))
-    return dataclasses.replace(attempts[-1], **{k: sum(getattr(a, k) for a in attempts) for k in
-                                                ("iterations", "wall_time", "function_time", "hessian_evaluations")})
+    return dataclasses.replace(attempts[-1], attempts=sum((a.attempts for a in attempts), ()),
+                               **{k: sum(getattr(a, k) for a in attempts) for k in
+                                  ("iterations", "wall_time", "function_time", "hessian_evaluations")})
 
 
 def case_values(spec: CaseSpec, reference: ReferenceMotion) -> dict:

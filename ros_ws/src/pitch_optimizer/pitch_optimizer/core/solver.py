@@ -15,6 +15,12 @@ MUMPS runs on the OpenBLAS that CasADi bundles, which starts a thread per core b
 :meth:`Solver.solve` sets ``SolverOptions.blas_threads`` (1) first: the other cores stay free for
 a second solve or the ROS nodes, and since the thread count changes the rounding, hence the
 solution, a case gives the same pitch on any machine (docs/decisions.md, BLAS threads).
+
+Rounding still differs between machines (CPUs, libraries), and with it IPOPT's path: its
+iteration counts, restorations, the digits of an optimum. ``PITCH_ROUNDING`` chooses a second
+rounding regime for every solve of a process and of the processes it starts (:data:`ROUNDING_REGIMES`),
+so that a test or a claim resting on one machine's path shows up on this one:
+``PITCH_ROUNDING=perturbed ./scripts/test``.
 """
 from __future__ import annotations
 
@@ -37,6 +43,36 @@ from .transcription import Transcription
 
 HESSIAN_APPROXIMATIONS = ("exact", "limited-memory")
 
+# PITCH_ROUNDING -> the defaults of SolverOptions it sets: another rounding, as another machine's,
+# not another problem. "perturbed" (the suite's second regime): every initial guess moved by a
+# relative 1e-9 (seeded, so repeatable; below every tolerance the project solves to).
+# "two_threads": MUMPS's BLAS on 2 threads (not beside another solve: OpenBLAS's idle threads
+# spin, docs/decisions.md, BLAS threads). Each alone moves IPOPT's path (docs/decisions.md,
+# rounding regimes).
+ROUNDING_REGIMES = {
+    "default": {"guess_perturbation": 0.0, "blas_threads": 1},
+    "perturbed": {"guess_perturbation": 1e-9, "blas_threads": 1},
+    "two_threads": {"guess_perturbation": 0.0, "blas_threads": 2},
+}
+
+
+def rounding_regime() -> str:
+    """The regime ``PITCH_ROUNDING`` names (unset or empty: "default"); another name is refused."""
+    name = os.environ.get("PITCH_ROUNDING", "") or "default"
+    if name not in ROUNDING_REGIMES:
+        raise ValueError(f"PITCH_ROUNDING must be one of {tuple(ROUNDING_REGIMES)}, not {name!r}")
+    return name
+
+
+def _regime_default(key: str):
+    return dataclasses.field(default_factory=lambda: ROUNDING_REGIMES[rounding_regime()][key])
+
+
+def perturbed_guess(x0: np.ndarray, relative: float, seed: int = 0) -> np.ndarray:
+    """``x0`` with each entry moved by up to ``relative`` of its size (at least of 1), seeded."""
+    step = np.random.default_rng(seed).uniform(-relative, relative, np.shape(x0))
+    return np.asarray(x0, dtype=float) + step * np.maximum(np.abs(x0), 1.0)
+
 
 @dataclasses.dataclass(frozen=True)
 class SolverOptions:
@@ -47,7 +83,8 @@ class SolverOptions:
     max_wall_time: float = 600.0      # s
     warm_start: bool = False          # start close to x0 (small bound push, small mu)
     print_level: int = 0
-    blas_threads: int = 1             # threads of CasADi's OpenBLAS (MUMPS's dense kernels); 0: leave as is
+    blas_threads: int = _regime_default("blas_threads")   # threads of CasADi's OpenBLAS (MUMPS's dense kernels); 0: leave as is
+    guess_perturbation: float = _regime_default("guess_perturbation")   # relative move of x0 (perturbed_guess); 0: none
     hessian_approximation: str = "exact"   # or "limited-memory" (IPOPT's L-BFGS)
     regularization_decrease: float | None = None   # IPOPT's perturb_dec_fact; None: IPOPT's (1/3)
     compiled_derivatives: bool = True  # compile the mesh point's derivatives (core.compiled) if a C compiler exists
@@ -61,6 +98,16 @@ class SolverOptions:
 
 
 @dataclasses.dataclass(frozen=True)
+class Attempt:
+    """One IPOPT run, by IPOPT's own statistics: ``iterations`` (its iteration count) and
+    ``reports`` (the iterates it passed to the iteration callback: one per iteration from 0, and
+    more where it enters a restoration phase)."""
+    phase: str
+    iterations: int
+    reports: int
+
+
+@dataclasses.dataclass(frozen=True)
 class SolveResult:
     x: np.ndarray
     converged: bool
@@ -71,6 +118,7 @@ class SolveResult:
     function_time: float              # s in the NLP's functions and derivatives (the rest of
                                       # wall_time: linear algebra, IPOPT itself, progress reports)
     hessian_evaluations: int = 0      # calls of the exact Hessian (0 with limited-memory)
+    attempts: tuple[Attempt, ...] = ()   # the IPOPT runs behind this result, in order (one for a plain solve)
 
 
 def _loaded_openblas():
@@ -167,20 +215,24 @@ class Solver:
             set_blas_threads(self.options.blas_threads)
         with self._lock:
             start = time.perf_counter()
+            if self.options.guess_perturbation:
+                x0 = perturbed_guess(x0, self.options.guess_perturbation)
             self.monitor.begin((tr.lbx, tr.ubx, tr.lbg, tr.ubg), tr.parameter_values, phase, report,
                                start + self.options.max_wall_time if deadline is None else deadline)
             result = self.nlpsol(x0=x0, p=tr.parameter_values, lbx=tr.lbx, ubx=tr.ubx, lbg=tr.lbg, ubg=tr.ubg)
             stats = self.nlpsol.stats()
             status = "Maximum_WallTime_Exceeded" if self.monitor.timed_out else stats["return_status"]
+            iterations = int(stats["iter_count"])
             return SolveResult(
                 x=np.array(result["x"]).ravel(),
                 converged=status == "Solve_Succeeded",
                 status=status,
-                iterations=int(stats["iter_count"]),
+                iterations=iterations,
                 objective=float(result["f"]),
                 wall_time=time.perf_counter() - start,
                 function_time=sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_")),
                 hessian_evaluations=int(stats.get("n_call_nlp_hess_l", 0)),
+                attempts=(Attempt(phase, iterations, len(stats.get("iterations", {}).get("obj", ()))),),
             )
 
 
