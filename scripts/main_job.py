@@ -55,9 +55,12 @@ def _ros_parameters(**values) -> list[str]:
 def node_commands(options: argparse.Namespace) -> dict[str, list[str]]:
     """node name -> command line, with the job's options as the nodes' parameters."""
     root = str(pathlib.Path(options.output_root).resolve()) if options.output_root else ""
+    reference = str(pathlib.Path(options.reference).expanduser().resolve()) if options.reference else ""
     return {
         "pitch_model": _module("pitch_model.node.model_node", *_ros_parameters(height=options.height, body_mass=options.mass)),
-        "pitch_optimizer": _module("pitch_optimizer.node.optimizer_node", *_ros_parameters(output_root=root)),
+        # The job is the operator of its optimizer: --reference is its launch parameter (any path),
+        # not a request's reference_file (confined to the reference roots: docs/security.md).
+        "pitch_optimizer": _module("pitch_optimizer.node.optimizer_node", *_ros_parameters(output_root=root, reference_file=reference)),
         "pitch_analysis": _module("pitch_analysis.node.analysis_node", *_ros_parameters(output_root=root, rerun_url=options.rerun_url)),
     }
 
@@ -78,8 +81,6 @@ def solve_case(options: argparse.Namespace, case: int, nodes: list[Child], child
         result_file = pathlib.Path(scratch) / "result.json"
         argv = [*request_argv(options, case), "--service-timeout", str(START_TIMEOUT),
                 "--analysis-timeout", str(ANALYSIS_TIMEOUT), "--require-analysis", "--result-file", str(result_file)]
-        if options.reference:
-            argv += ["--reference", options.reference]
         for flag, value in (("--height", options.height), ("--mass", options.mass)):
             if value is not None:
                 argv += [flag, str(value)]

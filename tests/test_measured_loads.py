@@ -192,7 +192,7 @@ def test_bad_input_is_refused_saying_why(reference, tmp_path, capsys):
     events = {**reference.events, "fp": reference.events["fc"]}
     table = write_visual3d_table(tmp_path / "table.csv", reference.resampled(50), None, "p1", events)
     assert main(["measured_loads", str(table), "--pitch-id", "p9"]) == 2
-    assert "no pitch 'p9'; the file holds pitches ['p1']" in capsys.readouterr().err
+    assert "no pitch 'p9' among its 1 pitch(es)" in capsys.readouterr().err
     assert not list(tmp_path.glob("*-measured"))
 
 

@@ -187,7 +187,7 @@ def test_several_pitches_in_one_file_are_read_by_their_id(pitcher, exact, events
     assert pitch_ids(path) == ("a", "b")
     a, b = _read(path, pitcher, pitch_id="a"), load_reference(path, pitcher, pitch_id="b")
     assert np.abs(a.q - b.q).max() < 1e-12 and np.abs(a.time - b.time).max() < 1e-12
-    with pytest.raises(ValueError, match=r"holds 2 pitches \['a', 'b'\]"):
+    with pytest.raises(ValueError, match=r"holds 2 pitches; choose one \(pitch_id\)"):
         _read(path, pitcher)
 
 
@@ -220,7 +220,7 @@ def test_angles_outside_the_bounds_are_clipped_with_a_warning_naming_them(pitche
 def test_unknown_columns_are_ignored_with_a_warning(pitcher, exact, events, tmp_path):
     path = write_visual3d_table(tmp_path / "pitch.csv", exact, None, "1", events)
     _edit(path, lambda header, rows: ([*header, "ball_speed"], [[*r, "40.0"] for r in rows]))
-    with pytest.warns(ReferenceWarning, match="ignored columns.*ball_speed"):
+    with pytest.warns(ReferenceWarning, match=r"ignored columns \d+ \(not in"):   # by number: no file text in a note
         _read(path, pitcher)
 
 
@@ -254,14 +254,14 @@ def _set(column, row, value):
     (_drop("pitch_id"), r"missing columns \['pitch_id'\]"),
     (_drop("fp_time"), r"missing columns \['fp_time'\]"),
     (_drop("time"), r"missing columns \['time'\]"),
-    (_set("mer_time", None, "0.75"), r"pitch '1': events out of order \(.*mer_time=0\.75, br_time=0\.7\)"),
+    (_set("mer_time", None, "0.75"), r"pitch '1': events out of order \(.*mer_time \.\. br_time\)"),
     (_set("fc_time", None, "0.6"), r"pitch '1': events out of order"),
     (_set("elbow_angle_x", 4, "nan"), r"line 6: column 'elbow_angle_x' is NaN \(pitch '1'"),
     (_set("wrist_angle_y", 2, ""), r"line 4: column 'wrist_angle_y' is NaN"),
-    (_set("shoulder_angle_z", 3, "abc"), r"line 5: column 'shoulder_angle_z': 'abc' is not a number"),
-    (_set("br_time", 6, "0.69"), r"line 8: column 'br_time' of pitch '1' is 0.69, 0.7 on its first row"),
+    (_set("shoulder_angle_z", 3, "abc"), r"line 5: column 'shoulder_angle_z' is not a number$"),
+    (_set("br_time", 6, "0.69"), r"line 8: column 'br_time' of pitch '1' differs from its first row"),
     (_set("pkh_time", 2, "nan"), r"line 4: column 'pkh_time' of pitch '1' is not a finite number"),
-    (_set("time", 3, "0.1"), r"line 5: time 0.1 is not finite and increasing"),
+    (_set("time", 3, "0.1"), r"line 5: the time is not finite and increasing"),
     (_set("br_time", None, "0.8"), r"lie outside its samples"),
 ])
 def test_bad_tables_are_refused_naming_the_column_line_or_pitch(pitcher, exact, events, tmp_path, change, message):
@@ -273,7 +273,7 @@ def test_bad_tables_are_refused_naming_the_column_line_or_pitch(pitcher, exact, 
 
 def test_a_pitch_id_not_in_the_file_is_refused_naming_it(pitcher, exact, events, tmp_path):
     path = write_visual3d_table(tmp_path / "pitch.csv", exact, None, "1", events)
-    with pytest.raises(ValueError, match=r"no pitch '7'; the file holds pitches \['1'\]"):
+    with pytest.raises(ValueError, match=r"no pitch '7' among its 1 pitch\(es\)$"):
         load_reference(path, pitcher, pitch_id="7")
     mot = write_mot(tmp_path / "ref.mot", exact)
     with pytest.raises(ValueError, match="not a measured-pitch table"):

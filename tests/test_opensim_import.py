@@ -160,7 +160,9 @@ def test_an_opensim_motion_of_jointset_paths_reads_as_a_reference(pitcher, array
     # Another model's joint (Rajagopal's walker knee) is an unknown column, as an unknown name is.
     other = _edited(files["motion"], tmp_path / "other.mot", rename=(path_of(pitcher, "knee_angle_r"),
                                                                     "/jointset/walker_knee_r/knee_angle_r/value"))
-    with pytest.warns(ReferenceWarning, match="walker_knee_r"):
+    column = 1 + [line for line in other.read_text().splitlines() if line.startswith("time")][0].split("\t").index(
+        "/jointset/walker_knee_r/knee_angle_r/value")
+    with pytest.warns(ReferenceWarning, match=rf"ignored columns {column} \(not coordinates"):   # by number, not its text
         motion = load_reference(other, pitcher)
     assert np.all(motion.q[:, pitcher.names.index("knee_angle_r")] == pitcher.initial_pose[pitcher.names.index("knee_angle_r")])
 

@@ -59,10 +59,10 @@ def test_a_model_node_with_other_data_files_is_refused_naming_both_pitchers(tmp_
 
 @pytest.fixture(scope="module")
 def graph(tmp_path_factory, monkeypatch_module):
-    root = tmp_path_factory.mktemp("runs")
+    root, references = tmp_path_factory.mktemp("runs"), tmp_path_factory.mktemp("references")
     monkeypatch_module.chdir(root.parent)    # a relative output_root: the response names the absolute directory
-    g = RosGraph(model_node(), optimizer(output_root=root.name))
-    g.root = root
+    g = RosGraph(model_node(), optimizer(output_root=root.name, reference_roots=[str(references)]))
+    g.root, g.references = root, references
     yield g
     g.close()
 
@@ -91,23 +91,24 @@ def test_bad_requests_are_refused_at_once(graph, request_fields, reason):
     assert time.perf_counter() - start < 5.0
 
 
-def test_a_missing_reference_file_is_refused_and_nothing_is_solved(graph, tmp_path):
-    missing = tmp_path / "no_such_reference.mot"
+def test_a_missing_reference_file_is_refused_and_nothing_is_solved(graph):
+    missing = graph.references / "no_such_reference.mot"
     answer = graph.call(SolveCase, "/solve_case", SolveCase.Request(case_id=1, mesh_intervals=5, reference_file=str(missing)))
     assert not answer.success and answer.message.startswith("refused: reference_file") and str(missing) in answer.message
     assert answer.run_id == ""
 
 
-def test_a_measured_pitch_table_without_the_asked_pitch_is_refused_naming_it(graph, tmp_path):
+def test_a_measured_pitch_table_without_the_asked_pitch_is_refused_naming_it(graph):
     from pitch_optimizer.core.measured_pitch import write_visual3d_table
     from pitch_optimizer.core.reference import default_reference
 
     reference = default_reference(graph.nodes[0].model)
-    table = write_visual3d_table(tmp_path / "session.csv", reference, None, "1623_3", {**reference.events, "fp": reference.events["fc"]})
+    table = write_visual3d_table(graph.references / "session.csv", reference, None, "1623_3", {**reference.events, "fp": reference.events["fc"]})
     answer = graph.call(SolveCase, "/solve_case", SolveCase.Request(case_id=1, mesh_intervals=5, reference_file=str(table),
                                                                     pitch_id="1623_4"))
     assert not answer.success and answer.run_id == ""
-    assert answer.message.startswith("refused: reference_file") and "no pitch '1623_4'" in answer.message and "1623_3" in answer.message
+    assert answer.message.startswith("refused: reference_file") and "no pitch '1623_4' among its 1 pitch(es)" in answer.message
+    assert "1623_3" not in answer.message      # the file's own pitch ids are its content: not answered
 
 
 def test_a_solve_stopped_by_its_iteration_limit_is_reported_and_published_as_not_converged(graph):

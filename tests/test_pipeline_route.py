@@ -91,11 +91,13 @@ def test_the_main_job_loads_no_node_code_and_passes_its_options_as_node_paramete
     sys.path.insert(0, str(ROOT / "scripts"))
     from main_job import node_commands, parse
 
-    commands = node_commands(parse(["--height", "1.8", "--mass", "90", "--output-root", str(tmp_path), "--rerun-url", "rerun+http://h:9876/proxy"]))
+    commands = node_commands(parse(["--height", "1.8", "--mass", "90", "--output-root", str(tmp_path), "--rerun-url", "rerun+http://h:9876/proxy",
+                                    "--reference", str(tmp_path / "session.csv")]))
     model = commands["pitch_model"]
     assert model[model.index("--ros-args"):] == ["--ros-args", "-p", "height:=1.8", "-p", "body_mass:=90.0"]
     assert f'output_root:={json.dumps(str(tmp_path))}' in commands["pitch_optimizer"]
     assert 'rerun_url:="rerun+http://h:9876/proxy"' in commands["pitch_analysis"]
+    assert f'reference_file:={json.dumps(str(tmp_path / "session.csv"))}' in commands["pitch_optimizer"]   # the operator's: any path
     assert "--ros-args" not in node_commands(parse([]))["pitch_model"]   # no option: the node's own parameters
 
 

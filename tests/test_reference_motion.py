@@ -320,7 +320,7 @@ def test_mapped_names_missing_and_unknown_columns(pitcher, tmp_path):
     missing = [n for n in names if n not in ("shoulder_abduction_r", "elbow_flexion_r", "knee_angle_l", "elbow_flexion_l")]
     assert np.allclose(ref.q[:, [names.index(n) for n in missing]], pitcher.initial_pose[[names.index(n) for n in missing]])
     text = " ".join(ref.warnings)
-    assert "mtp_angle_r" in text and "filled from the initial pose" in text
+    assert "ignored columns 5 (not coordinates" in text and "filled from the initial pose" in text   # mtp_angle_r, by number
     assert len(caught) == len(ref.warnings) == 2
     assert DEFAULT_NAME_MAP["arm_rot_r"] == ("shoulder_rotation_r", 1.0)
 
@@ -342,12 +342,12 @@ def test_out_of_bounds_values_are_clipped_with_a_warning(pitcher, tmp_path):
     ("c.mot", "x\ninDegrees=maybe\nendheader\ntime\tq\n0\t1\n1\t2\n", "inDegrees"),
     ("d.mot", "x\ninDegrees=yes\nendheader\ntime\telbow_flexion_r\n0\t1\n1\n", "line 6"),
     ("e.mot", "x\ninDegrees=yes\nnRows=5\nendheader\ntime\telbow_flexion_r\n0\t1\n1\t2\n", "nrows"),
-    ("f.csv", "elbow_flexion_r,pro_sup_r\n1,2\n3,4\n", "time"),
-    ("g.csv", "time,elbow_flexion_r\n0,1\n0.1,abc\n", "not a number"),
+    ("f.csv", "elbow_flexion_r,pro_sup_r\n1,2\n3,4\n", "no 'time' column among its 2 columns$"),
+    ("g.csv", "time,elbow_flexion_r\n0,1\n0.1,abc\n", "line 3, column 2: not a number$"),
     ("h.csv", "time,elbow_flexion_r\n0,1\n0,2\n", "strictly increasing"),
     ("i.csv", "time,elbow_flexion_r\n0,1\n", "at least 2"),
-    ("j.csv", "time,elbow_flexion_r,elbow_flexion_r\n0,1,1\n1,2,2\n", "duplicate"),
-    ("k.csv", "time,elbow_flexion_r,elbow_flex_r\n0,1,1\n1,2,2\n", "both give"),
+    ("j.csv", "time,elbow_flexion_r,elbow_flexion_r\n0,1,1\n1,2,2\n", "columns 2, 3 repeat a label"),
+    ("k.csv", "time,elbow_flexion_r,elbow_flex_r\n0,1,1\n1,2,2\n", "columns 2 \\('elbow_flexion_r'\\), 3 \\('elbow_flex_r'\\) both give"),
     ("l.csv", "", "empty"),
     ("m.csv", "time,elbow_flexion_r\n0,1\n1,nan\n", "NaN"),
 ])

@@ -12,5 +12,6 @@ pitch_optimizer:
     output_root: ""         # empty: $PITCH_OUTPUT_ROOT, else runs/ at the project root
     reference_file: ""      # a .mot or .csv tracking reference or a measured-pitch table; empty: the built-in fastball
     pitch_id: ""            # the pitch of a measured-pitch reference_file (shipped mapping) to track; empty: its only pitch
+    reference_roots: [""]   # directories a request's reference_file may lie in (docs/security.md); "": this package's data and $PITCH_DATA
     model_prefix: /pitch_model   # the model node whose get_model gives the pitcher
     service_timeout: 10.0   # s to wait for the model node's get_model

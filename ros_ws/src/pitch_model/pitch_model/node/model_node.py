@@ -7,7 +7,8 @@ Services (pitch_interfaces/srv, default QoS):
 Parameters: ``height`` (m) and ``body_mass`` (kg) (0: the data file's), ``data_file`` (path;
 empty = the installed ``pitcher.yaml``). On the ROS route they are the one place that chooses
 the pitcher: the optimizer and the analysis take it from GetModel, with its identity (height,
-body mass, data digest). A bad request is answered with ``success: false`` and the reason.
+body mass, data digest). A bad request is answered with ``success: false`` and the reason; its
+names are bounded (core.request_limits: a longer one is refused, not echoed).
 """
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ from pitch_model.core.elbow import articulation_moment_arm, elbow_loads
 from pitch_model.core.model import FRAMES, PitcherModel
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_identity import PitcherIdentity
+from pitch_model.core.request_limits import RequestStringError, check_lengths
 from pitch_model.node.ros_common import as_float64, set_fields, spin
 
 
@@ -73,12 +75,13 @@ class PitchModelNode(Node):
 
     def on_forward_kinematics(self, request, response):
         try:
+            check_lengths(names={"frames": request.frames})
             arrays = {"q": request.q}
             if len(request.v):
                 arrays["v"] = request.v
             states = check_states(self.model, request.n_samples, **arrays)
             pos, rot, vel = forward_kinematics(self.model, self.data, states["q"], list(request.frames), states.get("v"))
-        except QueryError as error:
+        except (QueryError, RequestStringError) as error:
             return self._refuse(response, error)
         response.success = True
         response.message = "ok"
@@ -90,6 +93,8 @@ class PitchModelNode(Node):
 
     def on_inverse_dynamics(self, request, response):
         try:
+            check_lengths(names={"contact_frames": request.contact_frames, "reaction_joints": request.reaction_joints,
+                                 "muscle_names": request.muscle_names, "expressed_in": request.expressed_in})
             states = check_states(self.model, request.n_samples, q=request.q, v=request.v, a=request.a)
             q, v, a = states["q"], states["v"], states["a"]
             contact_forces = np.frombuffer(request.contact_forces, dtype=float) if len(request.contact_forces) else None
@@ -106,7 +111,7 @@ class PitchModelNode(Node):
                 response.muscle_generalized_forces = as_float64(self.muscles.generalized_forces(q, tendon))
                 response.joint_compression = as_float64(loads.joint_compression)
                 response.articulation_moment = as_float64(loads.articulation_moment)
-        except (QueryError, KeyError) as error:
+        except (QueryError, RequestStringError, KeyError) as error:
             return self._refuse(response, error)
         response.success = True
         response.message = "ok"

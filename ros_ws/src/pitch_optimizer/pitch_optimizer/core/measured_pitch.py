@@ -27,7 +27,7 @@ from pitch_model.core.share import package_data_file
 
 from .pelvis_translation import solve_pelvis_translations
 from .reference_motion import TRANSLATIONS, ReferenceMotion
-from .reference_notes import ReferenceWarning, clip_to_bounds
+from .reference_notes import ReferenceWarning, clip_to_bounds, column_names
 
 EVENTS = ("mkh", "fc", "fp", "mer", "br")   # ours, in the order a pitch has them (fc may equal fp)
 UNITS = {"deg": math.pi / 180.0, "rad": 1.0}
@@ -124,7 +124,7 @@ def _rows(path: pathlib.Path):
         raise ValueError(f"{path}: empty table")
     header = content[0][1]
     if len(set(header)) != len(header):
-        raise ValueError(f"{path}: duplicate columns {sorted({c for c in header if header.count(c) > 1})}")
+        raise ValueError(f"{path}: columns {column_names(header, [j for j, c in enumerate(header) if header.count(c) > 1])} repeat a label")
     for number, cells in content[1:]:
         if len(cells) != len(header):
             raise ValueError(f"{path}, line {number}: {len(cells)} values for {len(header)} columns")
@@ -167,10 +167,10 @@ def choose_pitch(ids, pitch_id: str, path) -> str:
     """``pitch_id`` if the file holds it, else (empty) the file's only pitch; ValueError otherwise."""
     if pitch_id:
         if pitch_id not in ids:
-            raise ValueError(f"{path}: no pitch {pitch_id!r}; the file holds pitches {list(ids)}")
+            raise ValueError(f"{path}: no pitch {pitch_id!r} among its {len(ids)} pitch(es)")
         return pitch_id
     if len(ids) != 1:
-        raise ValueError(f"{path}: the file holds {len(ids)} pitches {list(ids)}; choose one (pitch_id)")
+        raise ValueError(f"{path}: the file holds {len(ids)} pitches; choose one (pitch_id)")
     return ids[0]
 
 
@@ -182,7 +182,7 @@ def _column(path, rows, header, name) -> np.ndarray:
         try:
             values[k] = float(cells[j]) if cells[j] else math.nan
         except ValueError:
-            raise ValueError(f"{path}, line {number}: column {name!r}: {cells[j]!r} is not a number") from None
+            raise ValueError(f"{path}, line {number}: column {name!r} is not a number") from None
     return values
 
 
@@ -193,8 +193,8 @@ def _per_pitch(path, rows, header, name, pid) -> float:
         if not math.isfinite(value):
             raise ValueError(f"{path}, line {number}: column {name!r} of pitch {pid!r} is not a finite number")
         if value != values[0]:
-            raise ValueError(f"{path}, line {number}: column {name!r} of pitch {pid!r} is {value}, "
-                             f"{values[0]} on its first row (one value per pitch)")
+            raise ValueError(f"{path}, line {number}: column {name!r} of pitch {pid!r} differs from its first row "
+                             "(one value per pitch)")
     return float(values[0])
 
 
@@ -203,7 +203,7 @@ def _events(path, rows, header, mapping: Visual3DMapping, pid) -> dict[str, floa
     events = {e: _per_pitch(path, rows, header, c, pid) for e, c in mapping.events.items()}
     order = [events[e] for e in EVENTS]
     if not all(a < b if k != 1 else a <= b for k, (a, b) in enumerate(zip(order, order[1:]))):
-        stated = ", ".join(f"{mapping.events[e]}={events[e]:g}" for e in EVENTS)
+        stated = " .. ".join(mapping.events[e] for e in EVENTS)
         raise ValueError(f"{path}, pitch {pid!r}: events out of order ({stated}); a pitch has pkh < fc <= fp < mer < br")
     return events
 
@@ -215,11 +215,11 @@ def _times(path, rows, header, mapping: Visual3DMapping, pid) -> np.ndarray:
     else:
         rate = _per_pitch(path, rows, header, mapping.sample_rate, pid)
         if rate <= 0.0:
-            raise ValueError(f"{path}, pitch {pid!r}: sample rate {rate} Hz in column {mapping.sample_rate!r} must be positive")
+            raise ValueError(f"{path}, pitch {pid!r}: the sample rate in column {mapping.sample_rate!r} must be positive")
         time = np.arange(len(rows)) / rate
     for k in range(len(rows)):
         if not math.isfinite(time[k]) or (k and time[k] <= time[k - 1]):
-            raise ValueError(f"{path}, line {rows[k][0]}: time {time[k]} is not finite and increasing in pitch {pid!r}")
+            raise ValueError(f"{path}, line {rows[k][0]}: the time is not finite and increasing in pitch {pid!r}")
     return time
 
 
@@ -228,8 +228,8 @@ def _between(path, rows, header, mapping: Visual3DMapping, pid, time, start, end
     pose) of the samples in between as they are, and at the two ends the sample there or one
     interpolated (C2, ReferenceMotion) from the samples around it. ValueError for a NaN angle."""
     if start < time[0] - TIME_SLACK or end > time[-1] + TIME_SLACK:
-        raise ValueError(f"{path}, pitch {pid!r}: events {mapping.events['mkh']}={start:g} .. {mapping.events['br']}={end:g} s "
-                         f"lie outside its samples ({time[0]:g} .. {time[-1]:g} s)")
+        raise ValueError(f"{path}, pitch {pid!r}: events {mapping.events['mkh']} .. {mapping.events['br']} "
+                         "lie outside its samples")
     first = int(np.searchsorted(time, start + TIME_SLACK, side="right")) - 1   # the last sample at or before start
     last = int(np.searchsorted(time, end - TIME_SLACK, side="left"))           # the first at or after end
     window, t = rows[first:last + 1], time[first:last + 1]
@@ -301,9 +301,9 @@ def read_visual3d_table(path, model, pitch_id: str = "", mapping=None, after_rel
     t = t - start
 
     notes = []
-    unknown = [c for c in header if c not in mapping.known]
+    unknown = [j for j, c in enumerate(header) if c not in mapping.known]
     if unknown:
-        notes.append(f"ignored columns (not in {pathlib.Path(mapping.source).name}): {unknown}")
+        notes.append(f"ignored columns {column_names(header, unknown)} (not in {pathlib.Path(mapping.source).name})")
     given = {coordinate for coordinate, _, _ in mapping.given.values()}
     missing = [n for n in names if n not in given and n not in TRANSLATIONS]
     if missing:

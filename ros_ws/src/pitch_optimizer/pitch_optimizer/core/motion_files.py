@@ -22,7 +22,7 @@ from pitch_model.core.opensim_export import coordinate_paths
 
 from . import measured_pitch
 from .reference_motion import TRANSLATIONS, ReferenceMotion
-from .reference_notes import ReferenceWarning, clip_to_bounds
+from .reference_notes import ReferenceWarning, clip_to_bounds, column_names
 
 
 # Common OpenSim / Visual3D-export coordinate names -> (our coordinate, scale). Columns with our own
@@ -82,12 +82,12 @@ def _parse_mapping(mapping, names) -> dict[str, tuple[str, float, float]]:
     return table
 
 
-def _numbers(cells, where):
+def _numbers(cells, where, labels):
     try:
         values = [float(c) for c in cells]
     except ValueError:
-        bad = next(c for c in cells if not _is_float(c))
-        raise ValueError(f"{where}: {bad!r} is not a number") from None
+        bad = next(j for j, c in enumerate(cells) if not _is_float(c))
+        raise ValueError(f"{where}, column {column_names(labels, [bad])}: not a number") from None
     return values
 
 
@@ -112,10 +112,10 @@ def _read_mot(path: pathlib.Path, in_degrees):
     degrees = header.get("indegrees")
     if degrees is not None:
         if degrees.lower() not in ("yes", "no"):
-            raise ValueError(f"{path}: inDegrees={degrees!r}, expected 'yes' or 'no'")
+            raise ValueError(f"{path}: inDegrees is neither 'yes' nor 'no'")
         file_degrees = degrees.lower() == "yes"
         if in_degrees is not None and bool(in_degrees) != file_degrees:
-            raise ValueError(f"{path}: the header says inDegrees={degrees} but in_degrees={in_degrees} was passed")
+            raise ValueError(f"{path}: the header says inDegrees={degrees.lower()} but in_degrees={in_degrees} was passed")
         in_degrees = file_degrees
     elif in_degrees is None:
         raise ValueError(f"{path}: the header has no inDegrees=yes|no; pass in_degrees=True or False")
@@ -128,11 +128,11 @@ def _read_mot(path: pathlib.Path, in_degrees):
         cells = line.split()
         if len(cells) != len(labels):
             raise ValueError(f"{path}, line {number}: {len(cells)} values for {len(labels)} columns")
-        rows.append(_numbers(cells, f"{path}, line {number}"))
+        rows.append(_numbers(cells, f"{path}, line {number}", labels))
     for key, count in (("nrows", len(rows)), ("ncolumns", len(labels))):
         if key in header:
             if not _is_float(header[key]) or int(float(header[key])) != count:
-                raise ValueError(f"{path}: header says {key}={header[key]} but the file has {count}")
+                raise ValueError(f"{path}: the header's {key} is not the file's {count}")
     return labels, rows, bool(in_degrees), header
 
 
@@ -148,7 +148,7 @@ def _read_csv(path: pathlib.Path, in_degrees):
     for number, cells in content[1:]:
         if len(cells) != len(labels):
             raise ValueError(f"{path}, line {number}: {len(cells)} values for {len(labels)} columns")
-        rows.append(_numbers(cells, f"{path}, line {number}"))
+        rows.append(_numbers(cells, f"{path}, line {number}", labels))
     return labels, rows, True if in_degrees is None else bool(in_degrees), {}
 
 
@@ -183,11 +183,11 @@ def read_table(path, in_degrees: bool | None = None) -> MotionTable:
         reader = _read_mot if "endheader" in path.read_text(encoding="utf-8", errors="replace").lower() else _read_csv
     labels, rows, degrees, header = reader(path, in_degrees)
     if len(set(labels)) != len(labels):
-        dup = sorted({x for x in labels if labels.count(x) > 1})
-        raise ValueError(f"{path}: duplicate columns {dup}")
+        dup = [j for j, x in enumerate(labels) if labels.count(x) > 1]
+        raise ValueError(f"{path}: columns {column_names(labels, dup)} repeat a label")
     lower_labels = [x.lower() for x in labels]
     if "time" not in lower_labels:
-        raise ValueError(f"{path}: no 'time' column (columns: {labels})")
+        raise ValueError(f"{path}: no 'time' column among its {len(labels)} columns")
     if len(rows) < 2:
         raise ValueError(f"{path}: {len(rows)} data row(s); a motion needs at least 2")
     data = np.array(rows, dtype=float)
@@ -196,7 +196,7 @@ def read_table(path, in_degrees: bool | None = None) -> MotionTable:
         raise ValueError(f"{path}: NaN or inf in columns ['time']")
     if np.any(np.diff(time) <= 0.0):
         k = int(np.argmax(np.diff(time) <= 0.0))
-        raise ValueError(f"{path}: time is not strictly increasing (row {k + 2}: {time[k + 1]} after {time[k]})")
+        raise ValueError(f"{path}: time is not strictly increasing (data row {k + 2} after row {k + 1})")
     return MotionTable(path, tuple(labels), data, time, degrees, header)
 
 
@@ -240,13 +240,13 @@ def load_reference(path, model, mapping: Mapping | None = None, in_degrees: bool
                          f"(its header names no column of {measured_pitch.load_mapping(table_mapping).source})")
     columns = read_table(path, in_degrees)
     labels, data, degrees, time = columns.labels, columns.data, columns.in_degrees, columns.time
-    if not np.all(np.isfinite(data)):
-        bad = sorted({labels[j] for j in np.where(~np.isfinite(data))[1]})
-        raise ValueError(f"{path}: NaN or inf in columns {bad}")
-
     names = tuple(model.names)
     table = _parse_mapping(mapping, names)
     paths = opensim_paths(model)
+    known = {"time", *names, *table, *paths}
+    if not np.all(np.isfinite(data)):
+        bad = sorted(set(np.where(~np.isfinite(data))[1]))
+        raise ValueError(f"{path}: NaN or inf in columns {column_names(labels, bad, known)}")
     q = np.tile(np.asarray(model.initial_pose, dtype=float), (time.size, 1))
     filled_from, unknown = {}, []
     for j, label in enumerate(labels):
@@ -259,18 +259,18 @@ def load_reference(path, model, mapping: Mapping | None = None, in_degrees: bool
         elif paths.get(label, ("", ""))[1] == "value":
             target, scale, offset = paths[label][0], 1.0, 0.0
         else:
-            unknown.append(label)
+            unknown.append(j)
             continue
         if target in filled_from:
-            raise ValueError(f"{path}: columns {filled_from[target]!r} and {label!r} both give {target!r}")
-        filled_from[target] = label
+            raise ValueError(f"{path}: columns {column_names(labels, [filled_from[target], j], known)} both give {target!r}")
+        filled_from[target] = j
         values = scale * data[:, j] + offset
         if degrees and target not in TRANSLATIONS:
             values = np.radians(values)
         q[:, names.index(target)] = values
     notes = []
     if unknown:
-        notes.append(f"ignored columns (not coordinates of the model nor in the mapping): {unknown}")
+        notes.append(f"ignored columns {column_names(labels, unknown)} (not coordinates of the model nor in the mapping)")
     missing = [n for n in names if n not in filled_from]
     if missing:
         notes.append(f"filled from the initial pose (not in the file): {missing}")

@@ -1,5 +1,6 @@
-"""What a reference file's reader changed, said once for every reader (no ROS): the warning
-class, and the clipping of coordinates to Appendix A's bounds."""
+"""What a reference file's reader changed or refused, said once for every reader (no ROS): the
+warning class, the clipping of coordinates to Appendix A's bounds, and how a message names a
+file's columns."""
 from __future__ import annotations
 
 import math
@@ -26,3 +27,11 @@ def clip_to_bounds(q: np.ndarray, names, lower, upper) -> tuple[np.ndarray, str 
         worst = max(float(np.max(lower[i] - q[:, i])), float(np.max(q[:, i] - upper[i])))
         parts.append(f"{names[i]} (by up to {worst * factor:.3g} {unit}, {int(np.sum(below[:, i] | above[:, i]))} samples)")
     return np.clip(q, lower, upper), "clipped to Appendix A's bounds: " + ", ".join(parts)
+
+
+def column_names(labels, columns, known=("time",)) -> str:
+    """Columns (0-based indices) as messages name them: by number from 1, and by label where the
+    reader knows it (``known``, case-insensitive); no other text of a file reaches a message
+    (docs/security.md)."""
+    lower = {k.lower() for k in known}
+    return ", ".join(f"{j + 1} ({labels[j]!r})" if labels[j].lower() in lower else str(j + 1) for j in columns)

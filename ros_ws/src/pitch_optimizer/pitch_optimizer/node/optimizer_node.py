@@ -23,7 +23,10 @@ tracking_hessian_approximation (step 1), output_root, reference_file (a team's o
 or .csv tracking reference or measured-pitch table, unless the request names one; empty: the
 published-kinematics fastball), pitch_id (the pitch of that table, read with the shipped
 visual3d_mapping.yaml, unless the request names one; empty: the table's only pitch),
-model_prefix, service_timeout (s). Each solve's record is also written atomically to
+model_prefix, service_timeout (s), reference_roots (the directories a request's
+reference_file may lie in, symlinks resolved; "": this package's data and $PITCH_DATA, the
+default: core.reference_roots). A request's strings are bounded (pitch_model.core.request_limits) and no
+answer or log line carries a file's text (docs/security.md). Each solve's record is also written atomically to
 ``<output_root>/<run_id>/solution.npz`` (pitch_model.core.trajectory).
 """
 from __future__ import annotations
@@ -43,6 +46,7 @@ from pitch_interfaces.srv import GetModel, SolveCase
 from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_identity import PitcherIdentity
+from pitch_model.core.request_limits import RequestStringError, check_lengths
 from pitch_model.core.share import default_output_root
 from pitch_model.node.ros_common import LATCHED, ServiceCallError, call_and_wait, set_fields, spin
 from pitch_optimizer.core.cases import RequestError, resolve
@@ -51,6 +55,7 @@ from pitch_optimizer.core.derivatives import uncompiled
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.motion_files import load_reference
 from pitch_optimizer.core.reference import default_reference
+from pitch_optimizer.core.reference_roots import confined, reference_roots
 from pitch_optimizer.core.results import DEFAULT_REFERENCE, case_yaml, save_solution, trajectory_record
 from pitch_optimizer.core.request_options import OPTIONS
 from pitch_optimizer.core.solver import HESSIAN_APPROXIMATIONS
@@ -84,6 +89,7 @@ class PitchOptimizerNode(Node):
         self.declare_parameter("pitch_id", "")
         self.declare_parameter("model_prefix", "/pitch_model")
         self.declare_parameter("service_timeout", 10.0)
+        self.declare_parameter("reference_roots", [""])
         for name in ("hessian_approximation", "tracking_hessian_approximation"):
             if self.get_parameter(name).value not in HESSIAN_APPROXIMATIONS:
                 raise ValueError(f"parameter {name} must be one of {HESSIAN_APPROXIMATIONS}")
@@ -104,9 +110,11 @@ class PitchOptimizerNode(Node):
 
     def on_solve_case(self, request, response):
         try:
+            check_lengths(names={"pitch_id": request.pitch_id, "formulation": request.formulation},
+                          paths={"reference_file": request.reference_file})
             spec = resolve(int(request.case_id), {k: getattr(request, k) for k in OVERRIDES}, self._defaults())
             path, pitch_id = self._reference_choice(request)
-        except RequestError as error:
+        except (RequestError, RequestStringError) as error:
             return self._refuse(response, str(error))
         if not self._busy.acquire(blocking=False):
             response.success, response.message = False, "busy: a solve is running; try again when it ends"
@@ -150,10 +158,12 @@ class PitchOptimizerNode(Node):
         return self._pitcher
 
     def _reference_choice(self, request) -> tuple[str, str]:
-        """(reference file, pitch id): the request's own file with its pitch id, else the
-        reference_file parameter with the request's pitch id or else the pitch_id parameter."""
+        """(reference file, pitch id): the request's own file (resolved, under the reference roots)
+        with its pitch id, else the reference_file parameter with the request's pitch id or else
+        the pitch_id parameter."""
         if request.reference_file:
-            path, pitch_id = request.reference_file, request.pitch_id
+            path = str(confined(request.reference_file, reference_roots(self.get_parameter("reference_roots").value)))
+            pitch_id = request.pitch_id
         else:
             path = self.get_parameter("reference_file").value
             pitch_id = request.pitch_id or self.get_parameter("pitch_id").value
