@@ -29,8 +29,8 @@ from pitch_model.node.ros_common import LATCHED, call, spin_in_background  # noq
 def pytest_configure(config):
     config.addinivalue_line("markers", "compute: a test file that may share the machine (it starts no node, serves "
                             "no other process and bounds no wall time); ./scripts/test runs these files on two workers")
-    config.addinivalue_line("markers", "solver: a compute file whose assertions rest on IPOPT's solves; ./scripts/test runs "
-                            "these once more under the other rounding regime (PITCH_ROUNDING, pitch_optimizer.core.solver)")
+    config.addinivalue_line("markers", "solver: a compute test (or file) whose assertions rest on IPOPT's solves; ./scripts/test "
+                            "runs these once more under the other rounding regime (PITCH_ROUNDING, pitch_optimizer.core.solver)")
 
 
 @pytest.fixture(scope="session")

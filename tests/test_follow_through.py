@@ -12,7 +12,7 @@ from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.terms import BallSpeed, LeadFootPlanted, MeshPoints
 from pitch_optimizer.core.transcription import Transcription
 
-pytestmark = [pytest.mark.compute, pytest.mark.solver]
+pytestmark = pytest.mark.compute
 
 LIMITS = {"mesh_intervals": 5, "max_iterations": 10, "max_wall_time": 10.0}
 

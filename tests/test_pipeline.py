@@ -8,9 +8,11 @@ from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.results import trajectory_record
 
-pytestmark = [pytest.mark.compute, pytest.mark.solver]
+pytestmark = pytest.mark.compute
 
-LIMITS = {"mesh_intervals": 5, "max_iterations": 3000, "max_wall_time": 120.0}   # a budget, not a count (test_support.py)
+# A budget, not a count (test_support.py). Not run again in the second rounding regime (the
+# suite's time): its Case 1 is test_support.py's unsupported solve, which is.
+LIMITS = {"mesh_intervals": 5, "max_iterations": 3000, "max_wall_time": 120.0}
 
 
 @pytest.fixture(scope="module")

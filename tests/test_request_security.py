@@ -83,18 +83,23 @@ def test_request_strings_are_bounded_and_the_refusal_names_the_field_not_the_val
 
 
 # -- over DDS --------------------------------------------------------------------------------------
-def test_the_operators_reference_file_parameter_may_name_any_path_and_its_text_is_not_echoed(tmp_path):
-    """Not confined (the operator owns the host): the file is read, and refused by its reader
-    by line and column, without its text."""
-    secret = secret_file(tmp_path / "operator" / "pitch.csv", line=1)
-    g = RosGraph(lambda context: PitchModelNode(context=context),
-                 optimizer(output_root=str(tmp_path / "runs"), reference_file=str(secret), reference_roots=[str(tmp_path / "roots")]))
+def test_the_operators_reference_file_parameter_may_name_any_path(tmp_path):
+    """Not confined (the operator owns the host): a node launched with a reference_file outside
+    its roots takes it when a request names none (a node of its own on another domain, not spun:
+    the suite's domain has one /solve_case)."""
+    import rclpy
+
+    outside = secret_file(tmp_path / "operator" / "pitch.csv")
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=int(os.environ["ROS_DOMAIN_ID"]) % 100 + 101)
     try:
-        answer = g.call(SolveCase, "/solve_case", SolveCase.Request(case_id=1, mesh_intervals=5))
+        node = optimizer(reference_file=str(outside), reference_roots=[str(tmp_path / "roots")])(context)
+        assert node._reference_choice(SolveCase.Request(case_id=1)) == (str(outside), "")
+        with pytest.raises(RequestError, match="not under the allowed reference roots"):
+            node._reference_choice(SolveCase.Request(case_id=1, reference_file=str(outside)))
+        node.destroy_node()
     finally:
-        g.close()
-    assert not answer.success and "not under the allowed reference roots" not in answer.message
-    assert answer.message.endswith("line 2, column 1: not a number") and SECRET not in answer.message
+        rclpy.shutdown(context=context)
 
 
 @pytest.fixture(scope="module")
@@ -152,6 +157,21 @@ def test_an_overlong_frame_name_is_refused_by_the_model_node_without_being_echoe
     answer = host.call(ForwardKinematics, "/pitch_model/forward_kinematics",
                        ForwardKinematics.Request(n_samples=1, q=list(model.initial_pose), frames=["hand_r" * 20_000]))
     assert not answer.success and "frames has a name of 120000 characters" in answer.message and "hand_rhand_r" not in answer.message
+
+
+@pytest.mark.parametrize("node, name, value", [("pitch_optimizer", "reference_roots", ["/"]),
+                                               ("pitch_optimizer", "output_root", "/etc"),
+                                               ("pitch_model", "data_file", "/etc/passwd")])
+def test_no_client_changes_a_nodes_parameter_at_run_time(host, node, name, value):
+    """The parameters are the operator's, set at launch (read-only): a client cannot widen the
+    roots or move the outputs through ~/set_parameters."""
+    from rcl_interfaces.srv import SetParameters
+
+    before = {n.get_name(): n for n in host.nodes}[node].get_parameter(name).value
+    request = SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])
+    (result,) = host.call(SetParameters, f"/{node}/set_parameters", request).results
+    assert not result.successful and "read-only" in result.reason
+    assert {n.get_name(): n for n in host.nodes}[node].get_parameter(name).value == before
 
 
 def test_a_non_motion_file_inside_the_roots_is_refused_by_line_and_column_without_its_text(host):

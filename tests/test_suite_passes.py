@@ -1,7 +1,7 @@
 """The suite's passes (scripts/test): a test file marked ``compute`` shares the machine with
 another worker, so it starts no ROS node: neither the suite's node graphs nor rclpy nor a node's
-process. The files marked ``solver`` (run again under the other rounding regime) are compute
-files that solve."""
+process. The tests marked ``solver`` (run again under the other rounding regime: those whose
+assertions rest on IPOPT's solves) are in compute files that solve."""
 import pathlib
 import re
 
@@ -11,7 +11,7 @@ pytestmark = pytest.mark.compute
 
 TESTS = pathlib.Path(__file__).parent
 MARK = re.compile(r"^pytestmark = (pytest\.mark\.compute|\[pytest\.mark\.compute, pytest\.mark\.solver\])$", re.M)
-SOLVER_MARK = re.compile(r"^pytestmark = \[pytest\.mark\.compute, pytest\.mark\.solver\]$", re.M)
+SOLVER_MARK = re.compile(r"^(pytestmark = \[pytest\.mark\.compute, pytest\.mark\.solver\]|@pytest\.mark\.solver)$", re.M)
 STARTS_A_NODE = re.compile(r"RosGraph\(|AnalysisGraph\(|rclpy\.init\(|\"-m\", \"pitch_\w+\.node\.|scripts\" / \"main")
 
 
@@ -33,6 +33,6 @@ def test_the_node_tests_are_in_the_pass_alone():
 
 def test_the_solver_files_are_compute_files_that_solve_and_the_pipelines_are_among_them():
     solver = {p.name for p in TESTS.glob("test_*.py") if SOLVER_MARK.search(p.read_text())}
-    assert {"test_support.py", "test_pipeline.py", "test_transcription.py"} <= solver
+    assert {"test_support.py", "test_transcription.py", "test_deviation_budget.py"} <= solver
     assert solver <= {p.name for p in compute_files()}
     assert all(re.search(r"solve(_case)?\(|\.solve\(", (TESTS / name).read_text()) for name in solver)

@@ -11,7 +11,7 @@ from pitch_optimizer.core.solver import Solver, SolverOptions
 from pitch_optimizer.core.terms import HeldCoordinates
 from pitch_optimizer.core.transcription import Transcription
 
-pytestmark = [pytest.mark.compute, pytest.mark.solver]
+pytestmark = pytest.mark.compute
 
 LIMITS = {"mesh_intervals": 5, "max_iterations": 500, "max_wall_time": 120.0}
 
@@ -50,6 +50,7 @@ def test_no_case_can_request_a_one_step_formulation():
         resolve(1, {"formulation": "throwing_arm"}, LIMITS)
 
 
+@pytest.mark.solver
 def test_the_arm_alone_reaches_its_ball_speed_and_the_body_stays_still(pitcher, muscles, problem):
     tr = Transcription(pitcher, muscles, problem, 4)
     # The virtual machine: a compilation would cost a clean CI machine more than this solve.

@@ -14,7 +14,7 @@ from pitch_optimizer.core.cases import resolve
 from pitch_optimizer.core.problem import declare
 from pitch_optimizer.core.transcription import Transcription
 
-pytestmark = [pytest.mark.compute, pytest.mark.solver]
+pytestmark = pytest.mark.compute
 
 LIMITS = {"mesh_intervals": 6, "max_iterations": 300, "max_wall_time": 120.0}
 
@@ -32,6 +32,7 @@ def held_still(pitcher):
     return tr, result, tr.unpack(result.x), muscles, reports
 
 
+@pytest.mark.solver
 def test_static_guess_satisfies_every_constraint(held_still):
     tr, _, _, _, _ = held_still
     import casadi as ca
@@ -40,6 +41,7 @@ def test_static_guess_satisfies_every_constraint(held_still):
     assert np.abs(g).max() < 1e-9
 
 
+@pytest.mark.solver
 def test_small_tracking_problem_converges_within_its_bounds(held_still, pitcher):
     tr, result, sol, _, _ = held_still
     assert result.converged, result.status
@@ -50,6 +52,7 @@ def test_small_tracking_problem_converges_within_its_bounds(held_still, pitcher)
     assert 500 < sol["lam"][:, 2].mean() < 1200
 
 
+@pytest.mark.solver
 def test_solution_satisfies_dynamics_and_rear_foot_constraint_by_pinocchio(held_still, pitcher):
     """Re-evaluated independently of the NLP: Pinocchio's inverse dynamics with the solution's
     contact forces equals actuator plus muscle torques, and the rear foot stays on its anchor."""
@@ -82,6 +85,7 @@ def test_a_refined_guess_keeps_the_coarse_points_and_interpolates_between(held_s
     assert not guess["gamma"][-1].any()
 
 
+@pytest.mark.solver
 def test_every_iteration_is_reported(held_still):
     _, result, _, _, reports = held_still
     # one report per iterate IPOPT passed to the callback (its iterations from 0, plus any a
@@ -109,6 +113,7 @@ def test_solve_runs_casadis_openblas_on_the_threads_its_options_ask(held_still):
     assert len({os.stat(path).st_ino for path in mapped}) == 1, mapped
 
 
+@pytest.mark.solver
 def test_limited_memory_solves_without_evaluating_a_hessian(held_still):
     tr, exact, _, _, _ = held_still
     assert exact.hessian_evaluations > 0                    # the default: CasADi's exact Hessian

@@ -37,7 +37,7 @@ from pitch_model.core.model import PitcherModel
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.core.share import default_output_root
-from pitch_model.node.ros_common import LATCHED, ServiceCallError, as_float64, call_and_wait, set_fields, spin
+from pitch_model.node.ros_common import LATCHED, LAUNCH_ONLY, ServiceCallError, as_float64, call_and_wait, set_fields, spin
 
 
 class ModelServiceError(RuntimeError):
@@ -47,13 +47,13 @@ class ModelServiceError(RuntimeError):
 class PitchAnalysisNode(Node):
     def __init__(self, **kwargs):
         super().__init__("pitch_analysis", **kwargs)
-        self.declare_parameter("output_root", "")
-        self.declare_parameter("model_prefix", "/pitch_model")
-        self.declare_parameter("use_model_service", True)
-        self.declare_parameter("service_timeout", 30.0)
-        self.declare_parameter("analyse_non_converged", True)
-        self.declare_parameter("write_outputs", True)
-        self.declare_parameter("rerun_url", "")
+        self.declare_parameter("output_root", "", LAUNCH_ONLY)
+        self.declare_parameter("model_prefix", "/pitch_model", LAUNCH_ONLY)
+        self.declare_parameter("use_model_service", True, LAUNCH_ONLY)
+        self.declare_parameter("service_timeout", 30.0, LAUNCH_ONLY)
+        self.declare_parameter("analyse_non_converged", True, LAUNCH_ONLY)
+        self.declare_parameter("write_outputs", True, LAUNCH_ONLY)
+        self.declare_parameter("rerun_url", "", LAUNCH_ONLY)
         self._queries = ReentrantCallbackGroup()
         self._model_clients = {}
         self._model = None                       # (PitcherModel, MuscleSet, GetModel.Response, PitcherIdentity)

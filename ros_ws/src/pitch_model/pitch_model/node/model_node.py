@@ -22,7 +22,7 @@ from pitch_model.core.model import FRAMES, PitcherModel
 from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.core.request_limits import RequestStringError, check_lengths
-from pitch_model.node.ros_common import as_float64, set_fields, spin
+from pitch_model.node.ros_common import LAUNCH_ONLY, as_float64, set_fields, spin
 
 
 class PitchModelNode(Node):
@@ -30,9 +30,9 @@ class PitchModelNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__("pitch_model", **kwargs)
-        self.declare_parameter("height", 0.0)        # m; 0: the data file's
-        self.declare_parameter("body_mass", 0.0)     # kg; 0: the data file's
-        self.declare_parameter("data_file", "")
+        self.declare_parameter("height", 0.0, LAUNCH_ONLY)        # m; 0: the data file's
+        self.declare_parameter("body_mass", 0.0, LAUNCH_ONLY)     # kg; 0: the data file's
+        self.declare_parameter("data_file", "", LAUNCH_ONLY)
         data_file = self.get_parameter("data_file").value or None
         self.model = PitcherModel.build(
             self.get_parameter("height").value or None, self.get_parameter("body_mass").value or None, data_file

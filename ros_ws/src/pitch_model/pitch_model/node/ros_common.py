@@ -26,6 +26,7 @@ import time
 
 import numpy as np
 import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
@@ -34,6 +35,9 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from pitch_interfaces.srv import ForwardKinematics, GetModel, InverseDynamics
 
 LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Every parameter of the project's nodes is the operator's, set at launch: read-only, so no client
+# on the domain changes one at run time (~/set_parameters answers "read-only"): docs/security.md.
+LAUNCH_ONLY = ParameterDescriptor(read_only=True)
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)   # the ones rclpy's handlers shut ROS down on
 SPIN_POLL = 0.1            # s between a node's main-thread checks of its context while spinning
 SIGNAL_SHUTDOWN_WAIT = 1.0  # s at most for rclpy's signal thread to shut the context down after Ctrl-C
