@@ -2,6 +2,7 @@
 
     python scripts/main_job.py [--case 1 [2 3]] [--mesh 50] [--height 1.85 --mass 90] ...   (./scripts/main)
     python scripts/main_job.py --reference session.csv --pitch-id 1623_3   (a measured pitch tracked in step 1)
+    python scripts/main_job.py --case 1 3 --budget 2 5 10 20   (each case within each deviation budget, deg)
 
 Starts ``pitch_model`` (with the pitcher of ``--height``/``--mass``), ``pitch_optimizer`` and
 ``pitch_analysis`` as separate processes, runs the ``solve`` client once per case (its
@@ -75,16 +76,17 @@ def _wait(child: Child, nodes: list[Child]) -> int:
     return code
 
 
-def solve_case(options: argparse.Namespace, case: int, nodes: list[Child], children: list[Child]) -> dict:
-    """Run the solve client for ``case``; return its result (see solve_client.write_result)."""
+def solve_case(options: argparse.Namespace, case: int, budget: float, nodes: list[Child], children: list[Child]) -> dict:
+    """Run the solve client for ``case`` at deviation ``budget`` (deg; 0: none); return its
+    result (see solve_client.write_result)."""
     with tempfile.TemporaryDirectory(prefix="pitch-main-") as scratch:
         result_file = pathlib.Path(scratch) / "result.json"
-        argv = [*request_argv(options, case), "--service-timeout", str(START_TIMEOUT),
+        argv = [*request_argv(options, case, budget), "--service-timeout", str(START_TIMEOUT),
                 "--analysis-timeout", str(ANALYSIS_TIMEOUT), "--require-analysis", "--result-file", str(result_file)]
         for flag, value in (("--height", options.height), ("--mass", options.mass)):
             if value is not None:
                 argv += [flag, str(value)]
-        client = Child(f"solve (case {case})", _module("pitch_optimizer.node.solve_client", *argv))
+        client = Child(f"solve (case {case}{f', budget {budget:g} deg' if budget else ''})", _module("pitch_optimizer.node.solve_client", *argv))
         children.append(client)
         code = _wait(client, nodes)
         if code == 130:
@@ -129,10 +131,11 @@ def main(args=None):
         children.extend(nodes)
         outputs, failed = [], 0
         for case in options.case:
-            result = solve_case(options, case, nodes, children)
-            failed += not result["ok"]
-            if result["analysis"] and result["analysis"]["output_directory"]:
-                outputs.append(result["analysis"]["output_directory"])
+            for budget in options.budget:
+                result = solve_case(options, case, budget, nodes, children)
+                failed += not result["ok"]
+                if result["analysis"] and result["analysis"]["output_directory"]:
+                    outputs.append(result["analysis"]["output_directory"])
         if len(outputs) > 1 and not run_study(outputs, nodes, children):
             failed += 1
         code = 1 if failed else 0

@@ -326,7 +326,7 @@ def test_pitch_id_and_formulation_travel_from_the_options_to_the_request_and_the
     options = job.parse_args(["--case", "1", "3", "--pitch-id", "1623_3", "--formulation", "paper"])
     client = argparse.ArgumentParser()                     # ... become the solve client's, case by case
     add_request_arguments(client)
-    request = request_of(client.parse_args(request_argv(options, 3)))
+    request = request_of(client.parse_args(request_argv(options, 3, options.budget[0])))
     assert isinstance(request, SolveCase.Request)
     assert (request.case_id, request.pitch_id, request.formulation) == (3, "1623_3", "paper")
     assert request_of(client.parse_args(["--case", "1"])).pitch_id == "" == request_of(client.parse_args([])).formulation

@@ -83,6 +83,8 @@ def monkeypatch_module():
     ({"case_id": 0}, "target_ball_speed"),
     ({"case_id": 1, "formulation": "no_such_formulation"}, "formulation must be one of"),
     ({"case_id": 1, "pitch_id": "7"}, "no reference_file names one"),
+    ({"case_id": 1, "deviation_budget": -2.0}, "deviation_budget must not be negative, got -2.0"),
+    ({"case_id": 1, "deviation_budget_throwing_arm": float("nan")}, "deviation_budget_throwing_arm must be a finite number, got nan"),
 ])
 def test_bad_requests_are_refused_at_once(graph, request_fields, reason):
     start = time.perf_counter()

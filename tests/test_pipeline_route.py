@@ -84,7 +84,7 @@ def test_no_node_module_imports_another_packages_node_modules_but_the_shared_ros
 
 
 def test_the_main_job_loads_no_node_code_and_passes_its_options_as_node_parameters(tmp_path):
-    code = "import sys, main_job; print(sorted(m for m in sys.modules if '.node' in m))"
+    code = "import sys, main_job; print(sorted(m for m in sys.modules if m.startswith('pitch_') and '.node' in m))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=60,
                          cwd=ROOT / "scripts")
     assert out.stdout.strip() == "[]"

@@ -39,6 +39,12 @@ defaults:
   # MK, Chao EY, McFarland EG, Am J Sports Med 26(1):66-71, 1998).
   support_fraction: 0.0
   support_load_bw: 1.0
+  # Beyond the paper, off unless a request asks: the deviation budget, deg. Step 2's motion stays
+  # within this RMS joint-angle distance (over normalized time) of the reference step 1 tracks, in
+  # each body region (deviation_budget below; a request may set each region's). It turns "predict
+  # a pitch" into "how little must this pitcher change": the paper's prediction is D = infinity,
+  # 0 here (no budget).
+  deviation_budget: 0.0
   # The pose at t = 0 (peak lead-knee height), rad and m in Appendix A order; null: the model's
   # initial pose [attias, Appendix A]. The pipeline sets it to a measured reference's first sample.
   start_pose: null
@@ -115,6 +121,28 @@ variable_bounds: &variable_bounds
   - rear_foot_pushes
   - {term: coordinate_speed, coordinate: elbow_flexion_r, limit: elbow_speed_limit}
 effort: &effort {term: effort, weight: c_other, coordinate_weights: {shoulder_rotation_r: c_shoulder_rotation}}
+# The body regions of the deviation budget and of its report (core/deviation.py): their rotations
+# (the pelvis translations are no joint angles), by the segments they move.
+body_regions:
+  legs_and_pelvis: &legs_and_pelvis [pelvis_tilt, pelvis_list, pelvis_rotation, hip_flexion_r, hip_adduction_r,
+    hip_rotation_r, knee_angle_r, ankle_angle_r, subtalar_angle_r, hip_flexion_l, hip_adduction_l, hip_rotation_l,
+    knee_angle_l, ankle_angle_l]
+  trunk: &trunk [lumbar_bending, lumbar_rotation, lumbar_extension]
+  throwing_arm: &throwing_arm_region [shoulder_flexion_r, shoulder_abduction_r, shoulder_rotation_r, elbow_flexion_r,
+    pro_sup_r, wrist_deviation_r, wrist_flexion_r]
+  glove_arm: &glove_arm [shoulder_flexion_l, shoulder_abduction_l, shoulder_rotation_l, elbow_flexion_l, pro_sup_l,
+    wrist_deviation_l, wrist_flexion_l]
+# The deviation budget: one row per region, its budget an NLP parameter (one built solver serves
+# every budget), left out where it is 0.
+deviation_budget: &deviation_budget
+  - {term: deviation_budget, coordinates: *legs_and_pelvis, budget: deviation_budget_legs_and_pelvis,
+     time: reference_time, q: reference_q, when: deviation_budget_legs_and_pelvis}
+  - {term: deviation_budget, coordinates: *trunk, budget: deviation_budget_trunk,
+     time: reference_time, q: reference_q, when: deviation_budget_trunk}
+  - {term: deviation_budget, coordinates: *throwing_arm_region, budget: deviation_budget_throwing_arm,
+     time: reference_time, q: reference_q, when: deviation_budget_throwing_arm}
+  - {term: deviation_budget, coordinates: *glove_arm, budget: deviation_budget_glove_arm,
+     time: reference_time, q: reference_q, when: deviation_budget_glove_arm}
 
 formulations:
   paper:                                # Eq. (1), Eq. (3) with w3_valgus [attias]
@@ -127,7 +155,8 @@ formulations:
       bounds: *variable_bounds
     predictive:
       duration: duration_bounds
-      parameters: [target_ball_speed, w1_ball_speed, w2_foot_speed, w3_valgus, valgus_reference]
+      parameters: [target_ball_speed, w1_ball_speed, w2_foot_speed, w3_valgus, valgus_reference, deviation_budget_legs_and_pelvis,
+                   deviation_budget_trunk, deviation_budget_throwing_arm, deviation_budget_glove_arm]
       objectives:
         - *effort
         - {term: ball_speed_error, weight: w1_ball_speed, target: target_ball_speed}
@@ -141,6 +170,7 @@ formulations:
         - lead_foot_planted_at_release
         - {term: lead_foot_still_at_release, tolerance: foot_speed_tolerance}
         - {term: support, fraction: support_fraction, least: support_load_bw, when: support_fraction}
+        - *deviation_budget
       bounds: *variable_bounds
 
   well_posed:                           # the paper's problem made well posed (docs/formulation.md)
@@ -154,7 +184,8 @@ formulations:
     predictive: &well_posed_predictive
       duration: duration_bounds
       ground: lead_ground
-      parameters: [target_ball_speed, w1_ball_speed, w2_foot_speed, w3_valgus, valgus_reference]
+      parameters: [target_ball_speed, w1_ball_speed, w2_foot_speed, w3_valgus, valgus_reference, deviation_budget_legs_and_pelvis,
+                   deviation_budget_trunk, deviation_budget_throwing_arm, deviation_budget_glove_arm]
       objectives:
         - {term: effort, weight: c_other, coordinate_weights: &reserve_weights {
             shoulder_rotation_r: c_reserve, shoulder_flexion_r: c_reserve, shoulder_abduction_r: c_reserve,
@@ -182,6 +213,7 @@ formulations:
         - {term: lead_foot_still_at_release, tolerance: foot_speed_tolerance}
         - {term: support, fraction: support_fraction, least: support_load_bw, when: support_fraction}
         - {term: initial_activation, when: muscles_start_at_equilibrium}
+        - *deviation_budget
       bounds: [*variable_bounds, {term: rear_foot_slides, pinned_until: rear_foot_pinned_until}]
 
   # well_posed continued past release through the follow-through, the paper's horizon: its runs

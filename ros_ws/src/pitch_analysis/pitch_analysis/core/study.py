@@ -5,7 +5,8 @@
 Each run is re-analysed in-process from its ``solution.npz`` with the pitcher it was solved for
 (its record's identity; a run whose data files differ from the installed ones is refused), and
 labelled "Case <id>" from its request, or by its run id; the four figures then hold every run, a
-non-converged one marked.
+non-converged one marked. Runs solved within deviation budgets also give the front
+(core.front: front.md, figures/front.png).
 """
 from __future__ import annotations
 
@@ -19,18 +20,21 @@ from pitch_model.core.pitcher_identity import PitcherIdentity
 
 from .analysis import PitchAnalysis, analyse_in_process
 from .figures import write_figures
+from .front import NONE, budget_of, has_budget, write_front
 from pitch_model.core.trajectory import Trajectory
 
 
 def _label(directory: pathlib.Path) -> str:
-    """"Case <id> at <speed> m/s" from the run's summary.json, else the directory name."""
+    """"Case <id> [within <D> deg] at <speed> m/s" from the run's summary.json, else the directory name."""
     summary = directory / "summary.json"
     if not summary.exists():
         return directory.name
     content = json.loads(summary.read_text())
     case = content.get("request", {}).get("case_id")
     speed = content.get("analysis", {}).get("ball_speed_release")
-    return f"Case {case} at {speed:.1f} m/s" if case and speed else directory.name
+    budget = budget_of(content.get("case", {}))
+    within = "" if budget == NONE else f" within {budget:g} deg"
+    return f"Case {case}{within} at {speed:.1f} m/s" if case and speed else directory.name
 
 
 def load_study(directories) -> dict[str, PitchAnalysis]:
@@ -62,6 +66,9 @@ def main(args=None):
               f"ball {a.ball_speed_release:.2f} m/s{mark}")
     for path in write_figures(pathlib.Path(options.output), analyses):
         print(path)
+    if any(map(has_budget, options.runs)):   # runs solved within deviation budgets: their front
+        for path in write_front(options.output, [d for d in options.runs if (pathlib.Path(d) / "summary.json").exists()]):
+            print(path)
 
 
 if __name__ == "__main__":

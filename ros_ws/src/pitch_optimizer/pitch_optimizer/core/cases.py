@@ -33,6 +33,7 @@ class CaseSpec:
     c_shoulder_rotation: float
     c_other: float
     support_fraction: float        # last share of the motion in which the feet carry support_load_bw (0: none)
+    deviation_budgets: dict        # body region (cases.yaml) -> deg RMS from the reference in step 2 (0: none, D = inf)
     mesh_intervals: int
     max_iterations: int
     max_wall_time: float           # s
@@ -40,8 +41,9 @@ class CaseSpec:
 
     def values(self) -> dict:
         """The case's values by name, as a formulation's entries name them (core.problem)."""
-        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "constants"}
-        return {**self.constants, **fields}
+        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name not in ("constants", "deviation_budgets")}
+        budgets = {f"deviation_budget_{region}": d for region, d in self.deviation_budgets.items()}
+        return {**self.constants, **fields, **budgets}
 
 
 def data_file() -> pathlib.Path:
@@ -82,6 +84,8 @@ def resolve(case_id: int, overrides: dict, defaults: dict, cases: dict | None = 
     support = _override("support_fraction", overrides.get("support_fraction"), float(base["support_fraction"]))
     if support > 1:
         raise RequestError(f"support_fraction is a share of the motion, at most 1, got {support}")
+    budget = _override("deviation_budget", overrides.get("deviation_budget"), float(base["deviation_budget"]))
+    budgets = {r: _override(f"deviation_budget_{r}", overrides.get(f"deviation_budget_{r}"), budget) for r in cases["body_regions"]}
     mesh = int(overrides.get("mesh_intervals") or defaults["mesh_intervals"])
     if not MESH_LIMITS[0] <= mesh <= MESH_LIMITS[1]:
         raise RequestError(f"mesh_intervals must be in [{MESH_LIMITS[0]}, {MESH_LIMITS[1]}], got {mesh}")
@@ -100,6 +104,7 @@ def resolve(case_id: int, overrides: dict, defaults: dict, cases: dict | None = 
         max_wall_time=wall,
         c_other=float(constants["c_other"]),
         support_fraction=support,
+        deviation_budgets=budgets,
         constants=constants,
         **weights,
     )

@@ -28,6 +28,7 @@ from pitch_model.core.muscles import MuscleSet
 
 from .cache import LruCache
 from .cases import CaseSpec
+from .deviation import deviations
 from .forward_play import played_release_speed
 from .reference import default_reference
 from .reference_motion import ReferenceMotion
@@ -47,6 +48,7 @@ class CaseResult:
     status: str
     wall_time: float                   # s, both steps (step 2 only if step 1 was reused)
     tracking_reused: bool = False      # step 1 came from a TrackingCache: not solved again
+    reference: tuple = ()              # (reference_time s from 0, reference_q [n, 34]): what step 1 tracked
 
     @functools.cached_property
     def played_ball_speed(self) -> float:
@@ -54,6 +56,12 @@ class CaseResult:
         through the model's continuous dynamics (core.forward_play); far from the solution's own,
         the optimum is no motion of the model."""
         return played_release_speed(self.transcription.model, self.transcription.node, self.solution)
+
+    @functools.cached_property
+    def deviations(self) -> dict[str, float]:
+        """body region -> deg RMS of the solution from the reference (core.deviation): what the
+        deviation budget bounds, and how far a prediction without one moved."""
+        return deviations(self.transcription.model.names, self.solution["time"], self.solution["q"], *self.reference)
 
     @property
     def iterations(self) -> int:
@@ -137,6 +145,7 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     solvers = solvers if solvers is not None else SolverCache()
     reference = reference or default_reference(model)
     values = case_values(spec, reference)
+    tracked = (values["reference_time"], values["reference_q"])
 
     # Both steps' options first: a bad Hessian name is refused before any solve.
     if support_continuation not in ("on_infeasible", "always"):
@@ -159,7 +168,7 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
         first = tracking.unpack(step1.x)
         if not step1.converged:
             return CaseResult(spec, step1, None, first, tracking, False, f"tracking: {step1.status}",
-                              time.perf_counter() - start)
+                              time.perf_counter() - start, reference=tracked)
         if cache is not None:
             cache.put(key, (step1, first))
     else:
@@ -175,5 +184,5 @@ def solve_case(model: PitcherModel, muscles: MuscleSet, spec: CaseSpec, referenc
     if supported and (step2 is None or step2.status == "Infeasible_Problem_Detected"):
         step2 = _support_by_continuation(predictive, x0, step2, tight, solvers, report, deadline)
     return CaseResult(spec, step1, step2, predictive.until_release(predictive.unpack(step2.x)), predictive,
-                      step2.converged, step2.status, time.perf_counter() - start, cached is not None)
+                      step2.converged, step2.status, time.perf_counter() - start, cached is not None, tracked)
 

@@ -7,10 +7,15 @@ from __future__ import annotations
 
 import argparse
 
+from .deviation import body_regions
+
+BODY_REGIONS = tuple(body_regions())
+
 OPTIONS = {  # option -> SolveCase request field (0 or "" = the case's default)
     "speed": "target_ball_speed", "w1": "w1_ball_speed", "w2": "w2_foot_speed", "w3": "w3_valgus",
     "c_shoulder": "c_shoulder_rotation", "support": "support_fraction", "mesh": "mesh_intervals", "max_iterations": "max_iterations",
     "max_wall_time": "max_wall_time", "formulation": "formulation", "pitch_id": "pitch_id",
+    "budget": "deviation_budget", **{f"budget_{r}": f"deviation_budget_{r}" for r in BODY_REGIONS},
 }
 
 
@@ -23,6 +28,14 @@ def add_request_arguments(parser: argparse.ArgumentParser, several_cases: bool =
     parser.add_argument("--speed", type=float, default=0.0, help="target ball speed, m/s")
     for name in ("w1", "w2", "w3", "c_shoulder"):
         parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=float, default=0.0, help=f"cost weight {OPTIONS[name]}")
+    budget = "deviation budget, deg RMS from the reference in each body region (0: none, the paper's prediction)"
+    if several_cases:
+        parser.add_argument("--budget", type=float, nargs="+", default=[0.0], help=budget + "; several: each case at each (the front)")
+    else:
+        parser.add_argument("--budget", type=float, default=0.0, help=budget)
+    for region in BODY_REGIONS:
+        parser.add_argument(f"--budget-{region.replace('_', '-')}", dest=f"budget_{region}", type=float, default=0.0,
+                            help=f"the {region.replace('_', ' ')}'s own budget, deg (0: --budget)")
     parser.add_argument("--support", type=float, default=0.0,
                         help="beyond the paper: the feet carry >= 1 body weight over this last share of the motion (0.2: the last fifth)")
     parser.add_argument("--mesh", type=int, default=0, help="mesh intervals")
@@ -41,9 +54,10 @@ def add_pitcher_arguments(parser: argparse.ArgumentParser, verb: str) -> None:
                              "(default: the optimizer's reference_file parameter)")
 
 
-def request_argv(options: argparse.Namespace, case: int) -> list[str]:
-    """The request options of ``options`` for one ``case``, as command-line arguments."""
+def request_argv(options: argparse.Namespace, case: int, budget: float) -> list[str]:
+    """The request options of ``options`` for one ``case`` at one deviation ``budget``, as
+    command-line arguments."""
     argv = ["--case", str(case)]
     for name in OPTIONS:
-        argv += [f"--{name.replace('_', '-')}", str(getattr(options, name))]
+        argv += [f"--{name.replace('_', '-')}", str(budget if name == "budget" else getattr(options, name))]
     return argv

@@ -480,6 +480,33 @@ class Support(Constraint):
 
 @term
 @dataclasses.dataclass(frozen=True)
+class DeviationBudget(Constraint):
+    """Beyond the paper: the motion stays near the pitcher's own. The RMS distance of the
+    ``coordinates`` (one body region's rotations) from the reference ``q`` (``time`` s, linear
+    between samples, compared at the same normalized time, as :class:`JointAngleTracking`) over
+    the motion to release is at most ``budget`` (deg). One row: the mean square over budget^2,
+    at most 1 (order 1 for any budget)."""
+
+    name: ClassVar[str] = "deviation_budget"
+    coordinates: tuple[str, ...]
+    budget: float | Parameter           # deg, > 0
+    time: np.ndarray
+    q: np.ndarray
+    upper: ClassVar[float] = 1.0
+    lower: ClassVar[float] = -np.inf
+
+    def rows(self, pts):
+        columns = [pts.model.names.index(c) for c in self.coordinates]
+        t = np.linspace(0.0, self.time[-1], pts.release + 1)
+        ref = np.stack([np.interp(t, self.time, self.q[:, j]) for j in columns])
+        error = ca.sum1((pts.q[columns, :pts.release + 1] - ca.DM(ref)) ** 2) / len(columns)   # rad^2 per point
+        mean = (ca.sum2(error) - 0.5 * (error[:, 0] + error[:, -1])) / pts.release            # trapezoid over normalized time
+        budget = np.radians(1.0) * pts.value(self.budget)
+        return mean / budget ** 2
+
+
+@term
+@dataclasses.dataclass(frozen=True)
 class CoordinateBound(Constraint):
     """A coordinate within [``lower``, ``upper``] (deg for angles, m for translations) at every
     mesh point: a range of motion narrower than the model's."""

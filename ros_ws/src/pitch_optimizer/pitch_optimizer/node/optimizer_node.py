@@ -48,7 +48,7 @@ from pitch_model.core.muscles import MuscleSet
 from pitch_model.core.pitcher_identity import PitcherIdentity
 from pitch_model.core.request_limits import RequestStringError, check_lengths
 from pitch_model.core.share import default_output_root
-from pitch_model.node.ros_common import LATCHED, ServiceCallError, call_and_wait, set_fields, spin
+from pitch_model.node.ros_common import LATCHED, LAUNCH_ONLY, ServiceCallError, call_and_wait, set_fields, spin
 from pitch_optimizer.core.cases import RequestError, resolve
 from pitch_optimizer.core.compiled import compiler, default_cache_directory
 from pitch_optimizer.core.derivatives import uncompiled
@@ -77,19 +77,19 @@ class _Pitcher:
 class PitchOptimizerNode(Node):
     def __init__(self, **kwargs):
         super().__init__("pitch_optimizer", **kwargs)
-        self.declare_parameter("mesh_intervals", 50)
-        self.declare_parameter("max_iterations", 3000)
-        self.declare_parameter("max_wall_time", 1800.0)
-        self.declare_parameter("tolerance", 1e-6)
-        self.declare_parameter("tracking_tolerance", 1e-2)
-        self.declare_parameter("hessian_approximation", "exact")
-        self.declare_parameter("tracking_hessian_approximation", "limited-memory")
-        self.declare_parameter("output_root", "")
-        self.declare_parameter("reference_file", "")
-        self.declare_parameter("pitch_id", "")
-        self.declare_parameter("model_prefix", "/pitch_model")
-        self.declare_parameter("service_timeout", 10.0)
-        self.declare_parameter("reference_roots", [""])
+        self.declare_parameter("mesh_intervals", 50, LAUNCH_ONLY)
+        self.declare_parameter("max_iterations", 3000, LAUNCH_ONLY)
+        self.declare_parameter("max_wall_time", 1800.0, LAUNCH_ONLY)
+        self.declare_parameter("tolerance", 1e-6, LAUNCH_ONLY)
+        self.declare_parameter("tracking_tolerance", 1e-2, LAUNCH_ONLY)
+        self.declare_parameter("hessian_approximation", "exact", LAUNCH_ONLY)
+        self.declare_parameter("tracking_hessian_approximation", "limited-memory", LAUNCH_ONLY)
+        self.declare_parameter("output_root", "", LAUNCH_ONLY)
+        self.declare_parameter("reference_file", "", LAUNCH_ONLY)
+        self.declare_parameter("pitch_id", "", LAUNCH_ONLY)
+        self.declare_parameter("model_prefix", "/pitch_model", LAUNCH_ONLY)
+        self.declare_parameter("service_timeout", 10.0, LAUNCH_ONLY)
+        self.declare_parameter("reference_roots", [""], LAUNCH_ONLY)
         for name in ("hessian_approximation", "tracking_hessian_approximation"):
             if self.get_parameter(name).value not in HESSIAN_APPROXIMATIONS:
                 raise ValueError(f"parameter {name} must be one of {HESSIAN_APPROXIMATIONS}")
@@ -232,6 +232,9 @@ class PitchOptimizerNode(Node):
         verdict = "converged" if result.converged else "NOT converged: not a valid pitch"
         response.message = f"{verdict} ({result.status}); ball {response.achieved_ball_speed:.2f} m/s in {response.motion_duration:.3f} s"
         response.message += f"; its last interval played forward: ball {record.played_ball_speed:.2f} m/s"
+        response.message += "; from the reference, deg RMS: " + ", ".join(
+            f"{region} {d:.1f}" + (f" (budget {spec.deviation_budgets[region]:g})" if spec.deviation_budgets[region] else "")
+            for region, d in result.deviations.items())
         if result.tracking_reused:
             response.message += "; step 1 (tracking) reused from an earlier solve on this mesh"
         self.get_logger().info(f"{run_id}: {response.message}")
