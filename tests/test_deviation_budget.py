@@ -7,7 +7,7 @@ import pytest
 
 from pitch_model.core.muscles import MuscleSet
 from pitch_optimizer.core.cases import RequestError, load_cases, resolve
-from pitch_optimizer.core.deviation import body_regions, deviation_rms, deviations
+from pitch_optimizer.core.deviation import body_regions, deviation_rms, deviations, largest_deviation
 from pitch_optimizer.core.pipeline import SolverCache, TrackingCache, solve_case
 from pitch_optimizer.core.problem import declare
 
@@ -35,6 +35,8 @@ def test_the_rms_distance_is_that_of_a_constant_offset_at_normalized_time(pitche
     assert moved["throwing_arm"] == pytest.approx(2.0 / math.sqrt(7), rel=1e-3)
     assert moved["trunk"] == pytest.approx(0.0, abs=1e-3) and moved["glove_arm"] == pytest.approx(0.0, abs=1e-3)
     assert deviation_rms(time, q, reference_time, reference_q, arm[1:]) == pytest.approx(0.0, abs=1e-3)
+    name, largest = largest_deviation(pitcher.names, time, q, reference_time, reference_q)
+    assert name == body_regions()["throwing_arm"][0] and largest == pytest.approx(2.0, rel=1e-3)
 
 
 def test_one_number_sets_every_region_and_a_request_may_set_each(pitcher):
@@ -79,6 +81,8 @@ def test_within_a_budget_every_region_stays_within_it_at_the_cases_speed(free_an
     assert free.converged and held.converged, (free.status, held.status)
     assert max(free.deviations.values()) > 15.0                       # without it, the prediction moves farther
     assert all(d <= 15.0 * (1 + 1e-3) for d in held.deviations.values()), held.deviations
+    # a region's mean square is its coordinates' mean: one coordinate is at least as far as its region
+    assert held.largest_deviation[1] >= max(held.deviations.values()) * (1 - 1e-9)
     assert np.linalg.norm(held.solution["ball_vel"][-1]) == pytest.approx(41.6, abs=1e-3)
 
 def test_the_main_jobs_budgets_become_one_request_each_with_the_regions_own():

@@ -26,6 +26,15 @@ def deviation_rms(time: np.ndarray, q: np.ndarray, reference_time: np.ndarray, r
     return float(np.degrees(np.sqrt(np.trapezoid(error, t) / t[-1])))
 
 
+def largest_deviation(names, time, q, reference_time, reference_q, cases: dict | None = None) -> tuple[str, float]:
+    """(coordinate, deg): the one rotation farthest from the reference (its own RMS distance):
+    the per-coordinate counterpart of the regional measure, reported beside it."""
+    columns = [list(names).index(c) for coordinates in body_regions(cases).values() for c in coordinates]
+    rms = {names[j]: deviation_rms(time, q, reference_time, reference_q, [j]) for j in columns}
+    name = max(rms, key=rms.get)
+    return name, rms[name]
+
+
 def deviations(names, time, q, reference_time, reference_q, cases: dict | None = None) -> dict[str, float]:
     """region -> deg RMS from the reference (:func:`deviation_rms`); ``names``: q's coordinates."""
     return {region: deviation_rms(time, q, reference_time, reference_q, [list(names).index(c) for c in coordinates])

@@ -28,7 +28,7 @@ from pitch_model.core.muscles import MuscleSet
 
 from .cache import LruCache
 from .cases import CaseSpec
-from .deviation import deviations
+from .deviation import deviations, largest_deviation
 from .forward_play import played_release_speed
 from .reference import default_reference
 from .reference_motion import ReferenceMotion
@@ -62,6 +62,11 @@ class CaseResult:
         """body region -> deg RMS of the solution from the reference (core.deviation): what the
         deviation budget bounds, and how far a prediction without one moved."""
         return deviations(self.transcription.model.names, self.solution["time"], self.solution["q"], *self.reference)
+
+    @functools.cached_property
+    def largest_deviation(self) -> tuple[str, float]:
+        """(coordinate, deg RMS): the one rotation that moved farthest from the reference."""
+        return largest_deviation(self.transcription.model.names, self.solution["time"], self.solution["q"], *self.reference)
 
     @property
     def iterations(self) -> int:

@@ -234,7 +234,7 @@ class PitchOptimizerNode(Node):
         response.message += f"; its last interval played forward: ball {record.played_ball_speed:.2f} m/s"
         response.message += "; from the reference, deg RMS: " + ", ".join(
             f"{region} {d:.1f}" + (f" (budget {spec.deviation_budgets[region]:g})" if spec.deviation_budgets[region] else "")
-            for region, d in result.deviations.items())
+            for region, d in result.deviations.items()) + "; farthest coordinate {} {:.1f}".format(*result.largest_deviation)
         if result.tracking_reused:
             response.message += "; step 1 (tracking) reused from an earlier solve on this mesh"
         self.get_logger().info(f"{run_id}: {response.message}")
