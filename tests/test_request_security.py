@@ -196,7 +196,7 @@ def test_a_reference_file_inside_the_roots_still_solves(host):
 
 def test_no_line_sent_to_rosout_carries_a_files_text(host):
     """Last in the module: every refusal above was logged by the nodes; none carries what it refused."""
-    time.sleep(1.0)
+    time.sleep(0.5)
     logged = [log.msg for log in host.logs]
     assert any("not under the allowed reference roots" in m for m in logged)      # the refusals did reach /rosout
     texts = [SECRET, "x" * 20, "hand_rhand_r"]
