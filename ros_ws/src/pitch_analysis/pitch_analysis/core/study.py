@@ -20,7 +20,7 @@ from pitch_model.core.pitcher_identity import PitcherIdentity
 
 from .analysis import PitchAnalysis, analyse_in_process
 from .figures import write_figures
-from .front import NONE, budget_of, has_budget, write_front
+from .front import NONE, budget_of, write_front
 from pitch_model.core.trajectory import Trajectory
 
 
@@ -66,9 +66,8 @@ def main(args=None):
               f"ball {a.ball_speed_release:.2f} m/s{mark}")
     for path in write_figures(pathlib.Path(options.output), analyses):
         print(path)
-    if any(map(has_budget, options.runs)):   # runs solved within deviation budgets: their front
-        for path in write_front(options.output, [d for d in options.runs if (pathlib.Path(d) / "summary.json").exists()]):
-            print(path)
+    for path in write_front(options.output, [d for d in options.runs if (pathlib.Path(d) / "summary.json").exists()]):
+        print(path)   # runs solved within deviation budgets: their front
 
 
 if __name__ == "__main__":

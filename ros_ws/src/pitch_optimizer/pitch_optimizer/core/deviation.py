@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from .cases import load_cases
+from .terms import reference_at
 
 
 def body_regions(cases: dict | None = None) -> dict[str, tuple[str, ...]]:
@@ -21,7 +22,7 @@ def deviation_rms(time: np.ndarray, q: np.ndarray, reference_time: np.ndarray, r
     """deg: the RMS distance over the coordinates ``columns`` of a motion (``time`` s from 0 to
     release, ``q`` [n, 34]) from a reference (``reference_time`` s from 0, ``reference_q``)."""
     t = np.asarray(time) / time[-1] * reference_time[-1]
-    ref = np.stack([np.interp(t, reference_time, reference_q[:, j]) for j in columns], axis=1)
+    ref = reference_at(reference_time, reference_q, t, columns)
     error = np.mean((np.asarray(q)[:, columns] - ref) ** 2, axis=1)
     return float(np.degrees(np.sqrt(np.trapezoid(error, t) / t[-1])))
 

@@ -155,9 +155,15 @@ class JointAngleTracking(Objective):
     q: np.ndarray
 
     def cost(self, pts):
-        t = np.linspace(0.0, self.time[-1], pts.M)
-        ref = np.stack([np.interp(t, self.time, self.q[:, j]) for j in range(self.q.shape[1])], axis=1)
+        ref = reference_at(self.time, self.q, np.linspace(0.0, self.time[-1], pts.M))
         return pts.trapz(ca.sum1((pts.q - ca.DM(ref.T)) ** 2)) / pts.tf
+
+
+def reference_at(time: np.ndarray, q: np.ndarray, t: np.ndarray, columns=None) -> np.ndarray:
+    """A reference (``time`` s, ``q`` [n, 34]) at the times ``t``, linear between samples:
+    [len(t), len(columns)] (``columns`` of q; None: all)."""
+    columns = range(q.shape[1]) if columns is None else columns
+    return np.stack([np.interp(t, time, q[:, j]) for j in columns], axis=1)
 
 
 @term
@@ -497,8 +503,7 @@ class DeviationBudget(Constraint):
 
     def rows(self, pts):
         columns = [pts.model.names.index(c) for c in self.coordinates]
-        t = np.linspace(0.0, self.time[-1], pts.release + 1)
-        ref = np.stack([np.interp(t, self.time, self.q[:, j]) for j in columns])
+        ref = reference_at(self.time, self.q, np.linspace(0.0, self.time[-1], pts.release + 1), columns).T
         error = ca.sum1((pts.q[columns, :pts.release + 1] - ca.DM(ref)) ** 2) / len(columns)   # rad^2 per point
         mean = (ca.sum2(error) - 0.5 * (error[:, 0] + error[:, -1])) / pts.release            # trapezoid over normalized time
         budget = np.radians(1.0) * pts.value(self.budget)
